@@ -1,0 +1,28 @@
+cmake_minimum_required(VERSION 3.20)
+project(wam_hybrid VERSION 0.1.0 LANGUAGES CXX)
+
+# The control core (firmware/) builds for the host and, with a toolchain file from
+# toolchains/, for the MCU. Tests and benchmarks are host-only.
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+if(CMAKE_CROSSCOMPILING)
+  set(_wam_host_default OFF)
+else()
+  set(_wam_host_default ON)
+endif()
+option(WAM_BUILD_TESTS "Build the host tests (GoogleTest, orocos KDL)" ${_wam_host_default})
+option(WAM_BUILD_BENCH "Build the host benchmarks (Google Benchmark)" ${_wam_host_default})
+
+include(cmake/warnings.cmake)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+add_subdirectory(firmware)
+
+if(WAM_BUILD_TESTS OR WAM_BUILD_BENCH)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,6 @@
+# Warnings for the project's own code: on and fatal. Eigen comes in through its imported
+# target, whose include directory CMake passes with -isystem, so its own warnings stay silent.
+function(wam_warnings target)
+  target_compile_options(${target} PRIVATE
+    -Wall -Wextra -Werror -Wdouble-promotion -Wshadow -Wpedantic -Wnon-virtual-dtor)
+endfunction()

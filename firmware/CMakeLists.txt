@@ -1,0 +1,29 @@
+# The hardware-independent control core: headers under include/wam/core, templated on the
+# scalar, plus one translation unit that instantiates them for double and float with Eigen's
+# heap disabled. No include path to board/, host_sim/ or any OS header.
+include(GNUInstallDirs)
+
+add_library(wam_core STATIC src/instantiate.cpp)
+add_library(wam::core ALIAS wam_core)
+target_include_directories(wam_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(wam_core PUBLIC Eigen3::Eigen)
+target_compile_features(wam_core PUBLIC cxx_std_17)
+# The firmware configuration: any heap allocation by Eigen in the core is an error.
+target_compile_definitions(wam_core PRIVATE EIGEN_NO_MALLOC)
+set_target_properties(wam_core PROPERTIES EXPORT_NAME core)
+wam_warnings(wam_core)
+
+include(CMakePackageConfigHelpers)
+install(TARGETS wam_core EXPORT wamTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT wamTargets NAMESPACE wam:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/wam)
+configure_package_config_file(wamConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/wamConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/wam)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/wamConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/wamConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/wamConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/wam)

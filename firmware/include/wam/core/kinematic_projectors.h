@@ -1,0 +1,81 @@
+// Kinematic projectors in joint space (the Theorem, Eqs. 41–47) and Fisher & Mujtaba's
+// alternative (Eq. 48).
+//
+// Inputs are J (6×Q), its pseudo-inverse J† (pseudo_inverse.h; (Jᵀ)† = (J†)ᵀ) and the
+// operational-space projectors Ωmo, Ωfo of contact.h (Eq. 40).
+//
+// When the Theorem's assumption fails. The Theorem assumes Im J = M1 ⊕ M2 with
+// M1 = 𝒯 ∩ Im J and M2 = 𝒯' ∩ Im J. For the WAM-4 on a plane it does not hold: Im J is
+// 4-dimensional, M1 is 3-dimensional (the three motions that keep the contact) and M2 = {0},
+// because the arm cannot translate along the normal without also rotating. The code then still
+// evaluates Eq. 44 exactly as written, and what it guarantees is:
+//   - Ωmj q = q for every q with Nᵀ J q = 0 (𝒯j = Q1 ⊕ Ker J is kept), exactly, even with
+//     damping in J†, because the (I − J†J) term compensates it;
+//   - Ωmj q2 = 0 for q2 ∈ Q2 (here only q2 = 0), and Ω'mj = I − Ωmj;
+//   - but Ωmj is not idempotent: with Ωmo = I − T'Nᵀ, Ωmj = I − J†T' Njᵀ, and
+//     Ωmj² = Ωmj exactly when Njᵀ J† T' = I_m, i.e. when T' ∈ Im J.
+// kinematic_decomposition_defect() measures ‖Njᵀ J† T' − I‖; the controller reports it.
+// Because J† depends on the metric of the twist space, in that case Eq. 44 also depends on the
+// twist convention (tool-point vs spatial twists give different Ωmj); the dynamical projectors
+// of dynamic_projectors.h do not.
+#pragma once
+
+#include <Eigen/Eigenvalues>
+
+#include "wam/core/scalar.h"
+#include "wam/core/types.h"
+
+namespace wam {
+
+// Eq. 44: Ωmj = J† Ωmo J + (I_q − J† J)
+template <typename S, int Q>
+Mat<S, Q, Q> omega_mj(const Mat<S, 6, Q>& J, const Mat<S, Q, 6>& Jpinv, const Mat6<S>& Omega_mo) {
+  return Jpinv * Omega_mo * J + (Mat<S, Q, Q>::Identity() - Jpinv * J);
+}
+
+// Eq. 45: Ω'mj = J† Ω'mo J, Ω'mo = I_6 − Ωmo
+template <typename S, int Q>
+Mat<S, Q, Q> omega_mj_complement(const Mat<S, 6, Q>& J, const Mat<S, Q, 6>& Jpinv, const Mat6<S>& Omega_mo) {
+  return Jpinv * (Mat6<S>::Identity() - Omega_mo) * J;
+}
+
+// Eq. 46: Ωfj = Jᵀ Ωfo (Jᵀ)† + (I_q − Jᵀ (Jᵀ)†)
+template <typename S, int Q>
+Mat<S, Q, Q> omega_fj(const Mat<S, 6, Q>& J, const Mat<S, Q, 6>& Jpinv, const Mat6<S>& Omega_fo) {
+  const Mat<S, 6, Q> JtPinv = Jpinv.transpose();
+  return J.transpose() * Omega_fo * JtPinv + (Mat<S, Q, Q>::Identity() - J.transpose() * JtPinv);
+}
+
+// Eq. 47: Ω'fj = Jᵀ Ω'fo (Jᵀ)†, Ω'fo = I_6 − Ωfo
+template <typename S, int Q>
+Mat<S, Q, Q> omega_fj_complement(const Mat<S, 6, Q>& J, const Mat<S, Q, 6>& Jpinv, const Mat6<S>& Omega_fo) {
+  return J.transpose() * (Mat6<S>::Identity() - Omega_fo) * Jpinv.transpose();
+}
+
+// Eq. 48, Fisher & Mujtaba: Ωmj = (Ωmo J)† (Ωmo J). (The paper prints (J Ωmo)†(J Ωmo), which
+// only type-checks for a square J; for a 6×Q Jacobian the twist projector must act on J's
+// output.) This is the orthogonal projector onto the row space of A = Ωmo J, computed from the
+// eigen-decomposition of the Q×Q Gram matrix AᵀA: Σ v_i v_iᵀ over the eigenvalues above
+// sqrt(eps)·λ_max. Not on the paper's per-tick path (it is a baseline); a Q×Q self-adjoint
+// eigen-solver, fixed size, no heap.
+template <typename S, int Q>
+Mat<S, Q, Q> omega_mj_fisher(const Mat<S, 6, Q>& J, const Mat6<S>& Omega_mo) {
+  const Mat<S, 6, Q> A = Omega_mo * J;
+  Eigen::SelfAdjointEigenSolver<Mat<S, Q, Q>> es(A.transpose() * A);
+  const auto& ev = es.eigenvalues();  // ascending
+  const S tol = Tolerance<S>::rank_relative() * ev(Q - 1);
+  Mat<S, Q, Q> P = Mat<S, Q, Q>::Zero();
+  for (int i = 0; i < Q; ++i)
+    if (ev(i) > tol) P += es.eigenvectors().col(i) * es.eigenvectors().col(i).transpose();
+  return P;
+}
+
+// ‖Njᵀ J† T' − I_m‖_F for Nj = Jᵀ N: zero when T' ∈ Im J (the Theorem's assumption, under which
+// Eq. 44 is an idempotent projector); see the header comment.
+template <typename S, int Q, int M>
+S kinematic_decomposition_defect(const Mat<S, 6, Q>& J, const Mat<S, Q, 6>& Jpinv, const Mat<S, 6, M>& N,
+                                 const Mat<S, 6, M>& Tp) {
+  return (N.transpose() * J * Jpinv * Tp - Mat<S, M, M>::Identity()).norm();
+}
+
+}  // namespace wam

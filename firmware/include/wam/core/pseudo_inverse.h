@@ -1,0 +1,72 @@
+// Pseudo-inverse of a tall Jacobian (6×Q, Q ≤ 6) through its Gram matrix, without an SVD.
+//
+//     J† = (Jᵀ J + λ² I)⁻¹ Jᵀ,  factored by LDLT (Q×Q)
+//
+// With λ = 0 and J of full column rank this is the Moore–Penrose pseudo-inverse; (Jᵀ)† = (J†)ᵀ.
+// Near a singularity the smallest eigenvalue of JᵀJ collapses and J† blows up as its inverse
+// square root. Damped least squares (Nakamura & Hanafusa; Maciejewski & Klein) bounds it:
+//
+//   s = 1 / trace((JᵀJ)⁻¹)               a cheap lower bound on λ_min(JᵀJ): s ≤ λ_min ≤ Q·s
+//   λ² = 0                                 if s ≥ ε²
+//   λ² = λ²_max (1 − s/ε²)                  otherwise (continuous at s = ε²)
+//
+// The WAM defaults were chosen from a sweep over the joint limits: see PinvConfig.
+#pragma once
+
+#include <Eigen/Cholesky>
+
+#include "wam/core/scalar.h"
+#include "wam/core/types.h"
+
+namespace wam {
+
+template <typename S>
+struct PinvConfig {
+  // ε² and λ²_max, in the units of JᵀJ (its rows mix m/rad for the position part and 1/rad for
+  // the rotation part). The WAM-4's J loses rank at q2 = 0, where joint 3's axis lines up with
+  // joint 1's; there s ≈ 0.37 q2² (measured, tests/test_pseudo_inverse.cpp). Over 100,000
+  // uniform configurations within the joint limits, s had its 1 % quantile at 9e-5, its 5 %
+  // quantile at 2.3e-3 and its median at 0.084. ε² = 1e-3 damps within about 3° of q2 = 0;
+  // λ²_max = 1e-2 bounds ‖J†‖ by 1/(2λ) = 5 there.
+  S threshold_sq = sc<S>(1e-3);
+  S max_damping_sq = sc<S>(1e-2);
+  // Below this s (about 0.3° from q2 = 0) J is called singular, a fault for the controller.
+  S singular_sq = sc<S>(1e-5);
+};
+
+template <typename S, int Q>
+struct PinvResult {
+  Mat<S, Q, 6> pinv;       // J†
+  S min_eig_bound = S(0);  // s above
+  S damping_sq = S(0);     // λ² applied
+  bool damped = false;
+  bool singular = false;
+};
+
+template <typename S, int Q>
+PinvResult<S, Q> damped_pinv(const Mat<S, 6, Q>& J, const PinvConfig<S>& cfg) {
+  static_assert(Q <= 6, "J must be tall or square");
+  PinvResult<S, Q> r;
+  const Mat<S, Q, Q> A = J.transpose() * J;
+  Eigen::LDLT<Mat<S, Q, Q>> ldlt(A);
+  Mat<S, Q, Q> Ainv = ldlt.solve(Mat<S, Q, Q>::Identity());
+  const S tr = Ainv.trace();
+  // Eigen's LDLT treats a zero pivot as a pseudo-inverse would (its reciprocal taken as 0), so an
+  // exactly singular A still yields a finite trace. Every pivot bounds λ_min from above
+  // (s ≤ λ_min ≤ min D_ii), so the smallest pivot catches that case.
+  const S d_min = ldlt.vectorD().minCoeff();
+  r.min_eig_bound = (isfinite_<S>(tr) && tr > S(0)) ? S(1) / tr : S(0);
+  if (!(d_min > S(0))) r.min_eig_bound = S(0);
+  else if (d_min < r.min_eig_bound) r.min_eig_bound = d_min;
+  r.singular = r.min_eig_bound < cfg.singular_sq;
+  if (r.min_eig_bound < cfg.threshold_sq) {
+    r.damped = true;
+    r.damping_sq = cfg.max_damping_sq * (S(1) - r.min_eig_bound / cfg.threshold_sq);
+    ldlt.compute(A + r.damping_sq * Mat<S, Q, Q>::Identity());
+    Ainv = ldlt.solve(Mat<S, Q, Q>::Identity());
+  }
+  r.pinv = Ainv * J.transpose();
+  return r;
+}
+
+}  // namespace wam

@@ -1,0 +1,79 @@
+// The scalar customisation point of the control core.
+//
+// Every template in firmware/ is written against a scalar type S: `double` is the reference,
+// `float` the Cortex-M4F build, and a fixed-point type arrives later. The core never calls
+// std:: math on S directly and never uses FLT_EPSILON-style constants: it calls the functions
+// below, and takes tolerances from Eigen::NumTraits<S>. A new scalar specialises ScalarMath
+// (and Eigen::NumTraits) once, here or in its own header, and the whole core compiles for it.
+#pragma once
+
+#include <cmath>
+#include <type_traits>
+
+#include <Eigen/Core>
+
+namespace wam {
+
+// Default implementation for the built-in floating-point types. Specialise for other scalars.
+template <typename S>
+struct ScalarMath {
+  static_assert(std::is_floating_point<S>::value,
+                "ScalarMath<S> must be specialised for a non-floating-point scalar");
+  // The only way a double constant (model data, a literal) enters the core.
+  static constexpr S from_double(double v) noexcept { return static_cast<S>(v); }
+  static double to_double(S v) noexcept { return static_cast<double>(v); }
+  static S sin(S x) noexcept { return std::sin(x); }
+  static S cos(S x) noexcept { return std::cos(x); }
+  static S sqrt(S x) noexcept { return std::sqrt(x); }
+  static S abs(S x) noexcept { return std::fabs(x); }
+  static bool isfinite(S x) noexcept { return std::isfinite(x); }
+};
+
+// Short forms used throughout the core.
+template <typename S>
+constexpr S sc(double v) noexcept {
+  return ScalarMath<S>::from_double(v);
+}
+template <typename S>
+S sin_(S x) noexcept {
+  return ScalarMath<S>::sin(x);
+}
+template <typename S>
+S cos_(S x) noexcept {
+  return ScalarMath<S>::cos(x);
+}
+template <typename S>
+S sqrt_(S x) noexcept {
+  return ScalarMath<S>::sqrt(x);
+}
+template <typename S>
+S abs_(S x) noexcept {
+  return ScalarMath<S>::abs(x);
+}
+template <typename S>
+bool isfinite_(S x) noexcept {
+  return ScalarMath<S>::isfinite(x);
+}
+
+// True when every coefficient of an Eigen expression is finite (no NaN, no Inf).
+template <typename Derived>
+bool all_finite(const Eigen::MatrixBase<Derived>& m) noexcept {
+  using S = typename Derived::Scalar;
+  for (Eigen::Index j = 0; j < m.cols(); ++j)
+    for (Eigen::Index i = 0; i < m.rows(); ++i)
+      if (!isfinite_<S>(m.coeff(i, j))) return false;
+  return true;
+}
+
+// Tolerances, all derived from the scalar's epsilon so that they scale from double to float.
+template <typename S>
+struct Tolerance {
+  static S eps() noexcept { return Eigen::NumTraits<S>::epsilon(); }
+  // sqrt(eps): 1.5e-8 in double, 3.5e-4 in float. Used as the relative threshold of numerical
+  // rank decisions (Eq. 8): a singular value below sqrt(eps)·σ_max carries a relative error
+  // of order eps·κ ≥ 1 once inverted, so it is treated as zero rather than turned into a gain
+  // of 1/sqrt(eps).
+  static S rank_relative() noexcept { return sqrt_<S>(eps()); }
+};
+
+}  // namespace wam

@@ -1,0 +1,17 @@
+// Instantiates the whole core for the two floating-point scalars, compiled with EIGEN_NO_MALLOC
+// (see CMakeLists.txt): every code path of the control tick is type-checked and warning-checked
+// for double and float, and any Eigen heap allocation on it would abort at run time.
+#include "wam/core/hybrid_controller.h"
+#include "wam/core/dynamic_projectors.h"
+
+namespace wam {
+
+template class HybridController<double>;
+template class HybridController<float>;
+
+template ModelTerms<double, 4> update_model(const RobotModel<double, 4>&, const Vec<double, 4>&,
+                                            const Vec<double, 4>&, const Vec3<double>&);
+template ModelTerms<float, 4> update_model(const RobotModel<float, 4>&, const Vec<float, 4>&,
+                                           const Vec<float, 4>&, const Vec3<float>&);
+
+}  // namespace wam
