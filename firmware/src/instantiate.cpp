@@ -14,4 +14,9 @@ template ModelTerms<double, 4> update_model(const RobotModel<double, 4>&, const 
 template ModelTerms<float, 4> update_model(const RobotModel<float, 4>&, const Vec<float, 4>&,
                                            const Vec<float, 4>&, const Vec3<float>&);
 
+template struct JointContact<double, 4, 1>;
+template struct JointContact<float, 4, 1>;
+template JointContact<double, 4, 1> joint_contact(const Mat<double, 6, 4>&, const Mat<double, 6, 1>&);
+template JointContact<float, 4, 1> joint_contact(const Mat<float, 6, 4>&, const Mat<float, 6, 1>&);
+
 }  // namespace wam

@@ -170,11 +170,11 @@ class HybridController {
       if (cfg_.law == ControlLaw::kOpenLoop) {
         tau = m.H * in.ddqd + m.C + tau_fd;  // Eq. 32
       } else {
-        const MatQ Om = (cfg_.projector == MotionProjector::kShenHueper)
-                            ? omega_mj<S, Q>(m.J, pinv.pinv, omega_mo_)  // Eq. 44
-                            : omega_mj_fisher<S, Q>(m.J, omega_mo_);     // Eq. 48
-        const MatQ Of = omega_fj<S, Q>(m.J, pinv.pinv, omega_fo_);       // Eq. 46
-        const VecQ a = in.ddqd + Om * cfg_.kv.cwiseProduct(in.dqd - in.dq) + Om * cfg_.kp.cwiseProduct(in.qd - in.q);
+        // Ωmj Kv (q̇d − q̇) + Ωmj Kp (qd − q) = Ωmj (Kv ėm + Kp em): one projection.
+        const VecQ u = cfg_.kv.cwiseProduct(in.dqd - in.dq) + cfg_.kp.cwiseProduct(in.qd - in.q);
+        const VecQ a = in.ddqd + ((cfg_.projector == MotionProjector::kShenHueper)
+                                      ? omega_mj_times<S, Q>(m.J, pinv.pinv, omega_mo_, u)  // Eq. 44
+                                      : VecQ(omega_mj_fisher<S, Q>(m.J, omega_mo_) * u));   // Eq. 48
         // Force integral: candidate ∫ Jᵀ (f̂cd − f̂c) dt, clamped so |Ki ∫| ≤ limit (anti-windup).
         VecQ z = force_integral_ + cfg_.period_s * (m.J.transpose() * (in.wrench_desired - in.wrench_measured));
         for (int i = 0; i < Q; ++i) {
@@ -182,7 +182,8 @@ class HybridController {
           if (z(i) > bound) { z(i) = bound; out.status |= Status::kIntegratorClamped; }
           if (z(i) < -bound) { z(i) = -bound; out.status |= Status::kIntegratorClamped; }
         }
-        tau = m.H * a + tau_fd + Of * cfg_.ki.cwiseProduct(z) + m.C;  // Eq. 37
+        tau = m.H * a + tau_fd + omega_fj_times<S, Q>(m.J, pinv.pinv, omega_fo_, cfg_.ki.cwiseProduct(z)) +
+              m.C;  // Eq. 37, with Ωfj of Eq. 46
         if (saturates(tau)) out.status |= Status::kIntegratorClamped;  // conditional integration
         else force_integral_ = z;
       }

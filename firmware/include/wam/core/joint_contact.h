@@ -36,7 +36,11 @@ struct JointContact {
   RVec ndot_qdot(const Mat<S, 6, M>& N, const Vec6<S>& jdot_qdot) const {
     const Vec<S, M> a = N.transpose() * jdot_qdot;
     if (!reduced) return a;
-    return (V_r.transpose() * a).cwiseQuotient(sigma_r);
+    if constexpr (M == 1) {
+      return RVec(0);  // m = 1 is reduced only to rank 0: no constraint row is left
+    } else {
+      return (V_r.transpose() * a).cwiseQuotient(sigma_r);
+    }
   }
 };
 

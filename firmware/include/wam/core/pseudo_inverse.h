@@ -1,6 +1,6 @@
 // Pseudo-inverse of a tall Jacobian (6×Q, Q ≤ 6) through its Gram matrix, without an SVD.
 //
-//     J† = (Jᵀ J + λ² I)⁻¹ Jᵀ,  factored by LDLT (Q×Q)
+//     J† = (Jᵀ J + λ² I)⁻¹ Jᵀ,  inverted by Cholesky (Q×Q, spd_inverse below)
 //
 // With λ = 0 and J of full column rank this is the Moore–Penrose pseudo-inverse; (Jᵀ)† = (J†)ᵀ.
 // Near a singularity the smallest eigenvalue of JᵀJ collapses and J† blows up as its inverse
@@ -12,8 +12,6 @@
 //
 // The WAM defaults were chosen from a sweep over the joint limits: see PinvConfig.
 #pragma once
-
-#include <Eigen/Cholesky>
 
 #include "wam/core/scalar.h"
 #include "wam/core/types.h"
@@ -43,27 +41,60 @@ struct PinvResult {
   bool singular = false;
 };
 
+// Inverse of a small SPD matrix by Cholesky, A = L Lᵀ, A⁻¹ = L⁻ᵀ L⁻¹, written out for fixed Q
+// so that it stays on the stack, unblocked, and uses only the scalar's customisation points
+// (Eigen's solve() with a matrix right-hand side goes through its blocked triangular solver,
+// which measured slower than this whole pseudo-inverse). Returns false, leaving Ainv undefined,
+// when a pivot is not positive (A not numerically positive definite).
+template <typename S, int Q>
+bool spd_inverse(const Mat<S, Q, Q>& A, Mat<S, Q, Q>& Ainv, S& min_pivot) {
+  Mat<S, Q, Q> L = Mat<S, Q, Q>::Zero();
+  min_pivot = A(0, 0);
+  for (int j = 0; j < Q; ++j) {
+    S d = A(j, j);
+    for (int k = 0; k < j; ++k) d -= L(j, k) * L(j, k);
+    if (d < min_pivot) min_pivot = d;
+    if (!(d > S(0))) return false;
+    const S ljj = sqrt_<S>(d);
+    L(j, j) = ljj;
+    for (int i = j + 1; i < Q; ++i) {
+      S v = A(i, j);
+      for (int k = 0; k < j; ++k) v -= L(i, k) * L(j, k);
+      L(i, j) = v / ljj;
+    }
+  }
+  Mat<S, Q, Q> Li = Mat<S, Q, Q>::Zero();  // L⁻¹, lower triangular
+  for (int j = 0; j < Q; ++j) {
+    Li(j, j) = S(1) / L(j, j);
+    for (int i = j + 1; i < Q; ++i) {
+      S v(0);
+      for (int k = j; k < i; ++k) v -= L(i, k) * Li(k, j);
+      Li(i, j) = v / L(i, i);
+    }
+  }
+  Ainv = Li.transpose() * Li;
+  return true;
+}
+
 template <typename S, int Q>
 PinvResult<S, Q> damped_pinv(const Mat<S, 6, Q>& J, const PinvConfig<S>& cfg) {
   static_assert(Q <= 6, "J must be tall or square");
   PinvResult<S, Q> r;
   const Mat<S, Q, Q> A = J.transpose() * J;
-  Eigen::LDLT<Mat<S, Q, Q>> ldlt(A);
-  Mat<S, Q, Q> Ainv = ldlt.solve(Mat<S, Q, Q>::Identity());
-  const S tr = Ainv.trace();
-  // Eigen's LDLT treats a zero pivot as a pseudo-inverse would (its reciprocal taken as 0), so an
-  // exactly singular A still yields a finite trace. Every pivot bounds λ_min from above
-  // (s ≤ λ_min ≤ min D_ii), so the smallest pivot catches that case.
-  const S d_min = ldlt.vectorD().minCoeff();
-  r.min_eig_bound = (isfinite_<S>(tr) && tr > S(0)) ? S(1) / tr : S(0);
-  if (!(d_min > S(0))) r.min_eig_bound = S(0);
-  else if (d_min < r.min_eig_bound) r.min_eig_bound = d_min;
+  Mat<S, Q, Q> Ainv;
+  S min_pivot;
+  // s = 1/tr(A⁻¹). Every Cholesky pivot (a Schur complement) bounds λ_min from above, so a
+  // non-positive pivot means s = 0.
+  if (spd_inverse<S, Q>(A, Ainv, min_pivot)) {
+    const S tr = Ainv.trace();
+    r.min_eig_bound = (isfinite_<S>(tr) && tr > S(0)) ? S(1) / tr : S(0);
+  }
   r.singular = r.min_eig_bound < cfg.singular_sq;
   if (r.min_eig_bound < cfg.threshold_sq) {
     r.damped = true;
     r.damping_sq = cfg.max_damping_sq * (S(1) - r.min_eig_bound / cfg.threshold_sq);
-    ldlt.compute(A + r.damping_sq * Mat<S, Q, Q>::Identity());
-    Ainv = ldlt.solve(Mat<S, Q, Q>::Identity());
+    // A + λ²I is positive definite for any λ² > 0 (A is PSD), so this succeeds.
+    spd_inverse<S, Q>(A + r.damping_sq * Mat<S, Q, Q>::Identity(), Ainv, min_pivot);
   }
   r.pinv = Ainv * J.transpose();
   return r;
