@@ -1,0 +1,73 @@
+# Host tests (GoogleTest, run by ctest, labelled) and benchmarks (Google Benchmark).
+find_package(GTest REQUIRED)
+find_package(orocos_kdl REQUIRED)
+include(GoogleTest)
+
+# wam_test(<name> LABELS <labels...> [KDL] [SOURCES ...])
+function(wam_test name)
+  cmake_parse_arguments(T "KDL" "" "LABELS;SOURCES" ${ARGN})
+  if(NOT T_SOURCES)
+    set(T_SOURCES ${name}.cpp)
+  endif()
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE wam::core GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  if(T_KDL)
+    target_link_libraries(${name} PRIVATE ${orocos_kdl_LIBRARIES})
+    target_include_directories(${name} SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+  endif()
+  wam_warnings(${name})
+  # GCC 12 reports Eigen's JacobiSVD/eigen-solver results as maybe-uninitialized after inlining
+  # (a false positive: compute() writes them). Tests use those solvers as references; the core
+  # keeps the warning and silences it only at the one line it fires (joint_contact.h).
+  target_compile_options(${name} PRIVATE -Wno-maybe-uninitialized)
+  # gtest_discover_tests would keep only the first of several LABELS; set them after discovery
+  # from an include file that ctest reads after the discovered list (TEST_LIST) is defined.
+  gtest_discover_tests(${name} TEST_LIST ${name}_TESTS DISCOVERY_TIMEOUT 60)
+  set(labels_file ${CMAKE_CURRENT_BINARY_DIR}/${name}_labels.cmake)
+  file(WRITE ${labels_file}
+    "if(${name}_TESTS)\n  set_tests_properties(\${${name}_TESTS} PROPERTIES LABELS \"${T_LABELS}\")\nendif()\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${labels_file})
+endfunction()
+
+if(WAM_BUILD_TESTS)
+  wam_test(test_kinematics LABELS core kdl KDL)
+  wam_test(test_dynamics LABELS core kdl KDL)
+  wam_test(test_contact LABELS core)
+  wam_test(test_pseudo_inverse LABELS core)
+  wam_test(test_projectors LABELS core paper)
+  wam_test(test_decoupling LABELS core paper)
+  wam_test(test_controller LABELS core safety)
+  wam_test(test_float_vs_double LABELS core float)
+
+  # Zero heap allocations through a control tick: Eigen's runtime check plus a counting
+  # operator new and a --wrap'ed malloc family (only this executable's own calls are wrapped,
+  # which is every call the inlined core makes).
+  wam_test(test_no_alloc LABELS core alloc)
+  target_compile_definitions(test_no_alloc PRIVATE EIGEN_RUNTIME_NO_MALLOC)
+  target_link_options(test_no_alloc PRIVATE
+    -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc -Wl,--wrap=free
+    -Wl,--wrap=aligned_alloc -Wl,--wrap=posix_memalign)
+
+  # The core installs and exports: a separate CMake project finds it with find_package(wam)
+  # and links wam::core.
+  add_test(NAME install_and_consume
+    COMMAND ${CMAKE_COMMAND}
+      -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+      -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_check
+      -DGENERATOR=${CMAKE_GENERATOR}
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check_install.cmake)
+  set_tests_properties(install_and_consume PROPERTIES LABELS "packaging" TIMEOUT 300)
+endif()
+
+if(WAM_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_executable(bench_tick bench/bench_tick.cpp)
+  target_link_libraries(bench_tick PRIVATE wam::core benchmark::benchmark ${orocos_kdl_LIBRARIES})
+  target_include_directories(bench_tick PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_include_directories(bench_tick SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+  wam_warnings(bench_tick)
+  # A smoke run in the test suite (the numbers come from scripts/bench, not from here).
+  add_test(NAME bench_tick_smoke COMMAND bench_tick --benchmark_min_time=0.001 --benchmark_filter=Tick)
+  set_tests_properties(bench_tick_smoke PROPERTIES LABELS "bench" TIMEOUT 120)
+endif()
