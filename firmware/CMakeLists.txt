@@ -15,6 +15,15 @@ target_compile_definitions(wam_core PRIVATE EIGEN_NO_MALLOC)
 set_target_properties(wam_core PROPERTIES EXPORT_NAME core)
 wam_warnings(wam_core)
 
+# The same instantiations without exceptions or RTTI, as the MCU image is built: the core must
+# compile that way (nothing links this object; building it is the check).
+add_library(wam_core_noexcept_check OBJECT src/instantiate.cpp)
+target_link_libraries(wam_core_noexcept_check PRIVATE Eigen3::Eigen)
+target_include_directories(wam_core_noexcept_check PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_compile_definitions(wam_core_noexcept_check PRIVATE EIGEN_NO_MALLOC)
+target_compile_options(wam_core_noexcept_check PRIVATE -fno-exceptions -fno-rtti)
+wam_warnings(wam_core_noexcept_check)
+
 include(CMakePackageConfigHelpers)
 install(TARGETS wam_core EXPORT wamTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

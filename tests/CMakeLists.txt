@@ -45,6 +45,9 @@ if(WAM_BUILD_TESTS)
   # which is every call the inlined core makes).
   wam_test(test_no_alloc LABELS core alloc)
   target_compile_definitions(test_no_alloc PRIVATE EIGEN_RUNTIME_NO_MALLOC)
+  # Its replacement operator new/delete are malloc/free on purpose; GCC 12 at -O1 (the asan
+  # preset) inlines them and then calls the pairing "mismatched".
+  target_compile_options(test_no_alloc PRIVATE -Wno-mismatched-new-delete)
   target_link_options(test_no_alloc PRIVATE
     -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc -Wl,--wrap=free
     -Wl,--wrap=aligned_alloc -Wl,--wrap=posix_memalign)

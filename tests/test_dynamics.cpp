@@ -40,6 +40,8 @@ using wam::test::KdlWam4;
 using wam::test::Mat4d;
 using wam::test::StateSampler;
 using wam::test::Vec4d;
+using wam::test::MaxError;
+using wam::test::max_abs_diff;
 using Mat3d = wam::Mat3<double>;
 using Vec3d = wam::Vec3<double>;
 using Fk = wam::ForwardKinematics<double, 4>;
@@ -50,28 +52,6 @@ constexpr double kMaxSpeed = 2.0;   // rad/s
 constexpr double kMaxAccel = 10.0;  // rad/s²
 constexpr double kTolKdl = 1e-9;    // against KDL (double rounding only)
 
-// Running maximum of one error, reported at the end of a test.
-class MaxError {
- public:
-  explicit MaxError(const char* name) : name_(name) {}
-  void add(double e) { max_ = std::max(max_, e); }
-  double value() const { return max_; }
-  void report() const {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.3e", max_);
-    std::printf("[ max err ] %-44s %s\n", name_, buf);
-    ::testing::Test::RecordProperty(name_, buf);
-  }
-
- private:
-  const char* name_;
-  double max_ = 0.0;
-};
-
-template <typename A, typename B>
-double max_abs_diff(const A& a, const B& b) {
-  return (a - b).cwiseAbs().maxCoeff();
-}
 
 const wam::Wam4Model<double>& model() {
   static const wam::Wam4Model<double> m = wam::make_wam4_model<double>();

@@ -30,6 +30,8 @@ namespace {
 using wam::test::KdlWam4;
 using wam::test::StateSampler;
 using wam::test::Vec4d;
+using wam::test::MaxError;
+using wam::test::max_abs_diff;
 using Mat3d = wam::Mat3<double>;
 using Vec3d = wam::Vec3<double>;
 using Vec6d = wam::Vec6<double>;
@@ -40,28 +42,6 @@ constexpr int kSamples = 250;
 constexpr double kMaxSpeed = 2.0;  // rad/s
 constexpr double kTolKdl = 1e-9;   // against KDL (same algorithm family, double rounding only)
 
-// Running maximum of one error, reported at the end of a test.
-class MaxError {
- public:
-  explicit MaxError(const char* name) : name_(name) {}
-  void add(double e) { max_ = std::max(max_, e); }
-  double value() const { return max_; }
-  void report() const {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.3e", max_);
-    std::printf("[ max err ] %-44s %s\n", name_, buf);
-    ::testing::Test::RecordProperty(name_, buf);
-  }
-
- private:
-  const char* name_;
-  double max_ = 0.0;
-};
-
-template <typename A, typename B>
-double max_abs_diff(const A& a, const B& b) {
-  return (a - b).cwiseAbs().maxCoeff();
-}
 
 Vec3d vee(const Mat3d& S) { return Vec3d(S(2, 1), S(0, 2), S(1, 0)); }
 

@@ -1,7 +1,11 @@
 // Shared helpers of the host tests: seeded random states within the WAM's limits.
 #pragma once
 
+#include <gtest/gtest.h>
+
+#include <algorithm>
 #include <cstdint>
+#include <cstdio>
 #include <random>
 
 #include "wam/core/robot_model.h"
@@ -37,5 +41,28 @@ class StateSampler {
  private:
   std::mt19937 rng_;
 };
+
+// Running maximum of one error, reported at the end of a test.
+class MaxError {
+ public:
+  explicit MaxError(const char* name) : name_(name) {}
+  void add(double e) { max_ = std::max(max_, e); }
+  double value() const { return max_; }
+  void report() const {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.3e", max_);
+    std::printf("[ max err ] %-44s %s\n", name_, buf);
+    ::testing::Test::RecordProperty(name_, buf);
+  }
+
+ private:
+  const char* name_;
+  double max_ = 0.0;
+};
+
+template <typename A, typename B>
+double max_abs_diff(const A& a, const B& b) {
+  return (a - b).cwiseAbs().maxCoeff();
+}
 
 }  // namespace wam::test

@@ -34,6 +34,7 @@
 #include <kdl/rotationalinertia.hpp>
 #include <kdl/segment.hpp>
 
+#include "kdl_reference.h"
 #include "wam/core/contact.h"
 #include "wam/core/dynamic_projectors.h"
 #include "wam/core/dynamics.h"
@@ -439,25 +440,10 @@ WAM_BENCH_BOTH(BM_ConstrainedForwardDynamics);
 // orocos KDL on the same states (double): H (no rotor inertia: KDL has none), the Coriolis/
 // centrifugal vector, the gravity torque and the tool-point Jacobian.
 
-KDL::Chain make_kdl_chain() {
-  KDL::Chain chain;
-  for (const wam::DhLinkParams& l : wam::wam4::kParams.links) {
-    const auto& I = l.inertia_kgm2;  // row-major, about the COM, DH-frame-i axes
-    // KDL's RigidBodyInertia(m, oc, Ic) takes the rotational inertia about the COG
-    // (rigidbodyinertia.hpp), in the segment's tip frame, which is DH frame i: as ours.
-    const KDL::RotationalInertia Ic(I[0], I[4], I[8], I[1], I[2], I[5]);
-    chain.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::RotZ), KDL::Frame::DH(l.a_m, l.alpha_rad, l.d_m, 0.0),
-                                  KDL::RigidBodyInertia(l.mass_kg, KDL::Vector(l.com_m[0], l.com_m[1], l.com_m[2]), Ic)));
-  }
-  const wam::DhLinkParams& t = wam::wam4::kParams.tool;
-  chain.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::None), KDL::Frame::DH(t.a_m, t.alpha_rad, t.d_m, 0.0)));
-  return chain;
-}
-
 struct KdlFixture {
-  KDL::Chain chain = make_kdl_chain();
-  KDL::ChainDynParam dyn{chain, KDL::Vector(wam::wam4::kParams.gravity_m_s2[0], wam::wam4::kParams.gravity_m_s2[1],
-                                            wam::wam4::kParams.gravity_m_s2[2])};
+  // The same chain as the tests' reference (kdl_reference.h), built from wam4::kParams.
+  KDL::Chain chain = wam::test::make_kdl_chain(wam::wam4::kParams);
+  KDL::ChainDynParam dyn{chain, wam::test::kdl_gravity(wam::wam4::kParams)};
   KDL::ChainJntToJacSolver jac{chain};
   std::vector<KDL::JntArray> q, dq;
   KDL::JntSpaceInertiaMatrix H{Q};
@@ -487,76 +473,50 @@ void check(int rc) {
   }
 }
 
+// One KDL benchmark: `call(f, i)` runs the solvers on state i and returns their error codes.
+template <typename Call>
+void run_kdl(benchmark::State& st, Call call) {
+  KdlFixture& f = kdl_fixture();
+  std::size_t i = 0;
+  int rc = 0;
+  for (auto _ : st) {
+    rc |= call(f, i);
+    benchmark::ClobberMemory();
+    i = next(i);
+  }
+  check(rc);
+}
+
+int kdl_mass(KdlFixture& f, std::size_t i) {
+  const int rc = f.dyn.JntToMass(f.q[i], f.H);
+  benchmark::DoNotOptimize(f.H.data.data());
+  return rc;
+}
+int kdl_coriolis(KdlFixture& f, std::size_t i) {
+  const int rc = f.dyn.JntToCoriolis(f.q[i], f.dq[i], f.C);
+  benchmark::DoNotOptimize(f.C.data.data());
+  return rc;
+}
+int kdl_gravity(KdlFixture& f, std::size_t i) {
+  const int rc = f.dyn.JntToGravity(f.q[i], f.G);
+  benchmark::DoNotOptimize(f.G.data.data());
+  return rc;
+}
+int kdl_jacobian(KdlFixture& f, std::size_t i) {
+  const int rc = f.jac.JntToJac(f.q[i], f.J);
+  benchmark::DoNotOptimize(f.J.data.data());
+  return rc;
+}
+
 void BM_KDL_H_C_g_J(benchmark::State& st) {
-  KdlFixture& f = kdl_fixture();
-  std::size_t i = 0;
-  int rc = 0;
-  for (auto _ : st) {
-    rc |= f.dyn.JntToMass(f.q[i], f.H);
-    rc |= f.dyn.JntToCoriolis(f.q[i], f.dq[i], f.C);
-    rc |= f.dyn.JntToGravity(f.q[i], f.G);
-    rc |= f.jac.JntToJac(f.q[i], f.J);
-    benchmark::DoNotOptimize(f.H.data.data());
-    benchmark::DoNotOptimize(f.C.data.data());
-    benchmark::DoNotOptimize(f.G.data.data());
-    benchmark::DoNotOptimize(f.J.data.data());
-    benchmark::ClobberMemory();
-    i = next(i);
-  }
-  check(rc);
+  run_kdl(st, [](KdlFixture& f, std::size_t i) {
+    return kdl_mass(f, i) | kdl_coriolis(f, i) | kdl_gravity(f, i) | kdl_jacobian(f, i);
+  });
 }
-
-void BM_KDL_JntToMass(benchmark::State& st) {
-  KdlFixture& f = kdl_fixture();
-  std::size_t i = 0;
-  int rc = 0;
-  for (auto _ : st) {
-    rc |= f.dyn.JntToMass(f.q[i], f.H);
-    benchmark::DoNotOptimize(f.H.data.data());
-    benchmark::ClobberMemory();
-    i = next(i);
-  }
-  check(rc);
-}
-
-void BM_KDL_JntToCoriolis(benchmark::State& st) {
-  KdlFixture& f = kdl_fixture();
-  std::size_t i = 0;
-  int rc = 0;
-  for (auto _ : st) {
-    rc |= f.dyn.JntToCoriolis(f.q[i], f.dq[i], f.C);
-    benchmark::DoNotOptimize(f.C.data.data());
-    benchmark::ClobberMemory();
-    i = next(i);
-  }
-  check(rc);
-}
-
-void BM_KDL_JntToGravity(benchmark::State& st) {
-  KdlFixture& f = kdl_fixture();
-  std::size_t i = 0;
-  int rc = 0;
-  for (auto _ : st) {
-    rc |= f.dyn.JntToGravity(f.q[i], f.G);
-    benchmark::DoNotOptimize(f.G.data.data());
-    benchmark::ClobberMemory();
-    i = next(i);
-  }
-  check(rc);
-}
-
-void BM_KDL_JntToJac(benchmark::State& st) {
-  KdlFixture& f = kdl_fixture();
-  std::size_t i = 0;
-  int rc = 0;
-  for (auto _ : st) {
-    rc |= f.jac.JntToJac(f.q[i], f.J);
-    benchmark::DoNotOptimize(f.J.data.data());
-    benchmark::ClobberMemory();
-    i = next(i);
-  }
-  check(rc);
-}
+void BM_KDL_JntToMass(benchmark::State& st) { run_kdl(st, kdl_mass); }
+void BM_KDL_JntToCoriolis(benchmark::State& st) { run_kdl(st, kdl_coriolis); }
+void BM_KDL_JntToGravity(benchmark::State& st) { run_kdl(st, kdl_gravity); }
+void BM_KDL_JntToJac(benchmark::State& st) { run_kdl(st, kdl_jacobian); }
 
 BENCHMARK(BM_KDL_H_C_g_J);
 BENCHMARK(BM_KDL_JntToMass);

@@ -114,7 +114,7 @@ struct PlaneContact {
 template <typename S>
 Status make_plane_contact(const Vec3<S>& normal, const Vec3<S>& point, PlaneContact<S>& out) {
   if (!all_finite(normal) || !all_finite(point)) return Status::kNonFiniteInput;
-  const S len = normal.norm();
+  const S len = sqrt_<S>(normal.squaredNorm());
   // A normal shorter than sqrt(eps) cannot be normalised without amplifying its rounding noise.
   if (!(len > Tolerance<S>::rank_relative())) return Status::kZeroContactNormal;
   PlaneContact<S> pc;
@@ -128,7 +128,8 @@ Status make_plane_contact(const Vec3<S>& normal, const Vec3<S>& point, PlaneCont
   pc.normal.cwiseAbs().minCoeff(&k);
   Vec3<S> e = Vec3<S>::Zero();
   e(k) = S(1);
-  const Vec3<S> t1 = (e - pc.normal * pc.normal.dot(e)).normalized();
+  const Vec3<S> t1u = e - pc.normal * pc.normal.dot(e);
+  const Vec3<S> t1 = t1u / sqrt_<S>(t1u.squaredNorm());
   const Vec3<S> t2 = pc.normal.cross(t1);
   ContactFrames<S, 1>& c = pc.frames;
   c.N = N;

@@ -49,9 +49,10 @@ JointContact<S, Q, M> joint_contact(const Mat<S, 6, Q>& J, const Mat<S, 6, M>& N
   using JC = JointContact<S, Q, M>;
   JC jc;
   const Mat<S, Q, M> JtN = J.transpose() * N;  // Eq. 7
-  const S tol = Tolerance<S>::rank_relative() * J.norm() * N.norm();
+  // Compared squared, so the m = 1 path needs no square root: ‖JᵀN‖² > tol².
+  const S tol = Tolerance<S>::rank_relative() * sqrt_<S>(J.squaredNorm() * N.squaredNorm());
   if constexpr (M == 1) {
-    if (JtN.norm() > tol) {
+    if (JtN.squaredNorm() > tol * tol) {
       jc.Nj = JtN;
       jc.rank = 1;
     } else {

@@ -90,7 +90,7 @@ Mat<S, Q, Q> omega_mj_fisher(const Mat<S, 6, Q>& J, const Mat6<S>& Omega_mo) {
 template <typename S, int Q, int M>
 S kinematic_decomposition_defect(const Mat<S, 6, Q>& J, const Mat<S, Q, 6>& Jpinv, const Mat<S, 6, M>& N,
                                  const Mat<S, 6, M>& Tp) {
-  return (N.transpose() * J * Jpinv * Tp - Mat<S, M, M>::Identity()).norm();
+  return sqrt_<S>((N.transpose() * J * Jpinv * Tp - Mat<S, M, M>::Identity()).squaredNorm());
 }
 
 }  // namespace wam

@@ -5,6 +5,9 @@
 // std:: math on S directly and never uses FLT_EPSILON-style constants: it calls the functions
 // below, and takes tolerances from Eigen::NumTraits<S>. A new scalar specialises ScalarMath
 // (and Eigen::NumTraits) once, here or in its own header, and the whole core compiles for it.
+// The per-tick path calls only these; Eigen's decompositions used off that path (the SVDs that
+// build contact frames or reduce a rank-deficient Jᵀ N, Fisher's eigen-solver) call Eigen's own
+// numext functions, which a fixed-point scalar must also provide.
 #pragma once
 
 #include <cmath>
