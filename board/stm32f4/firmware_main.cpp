@@ -22,6 +22,7 @@
 #include <limits>
 
 #include "../common/image.h"
+#include "../common/semihost.h"  // format_int only: no semihosting call in this image
 #include "bxcan.h"
 #include "clock.h"
 #include "periph.h"
@@ -38,18 +39,12 @@ constexpr std::uint32_t kRateHz = 1000;
 constexpr std::uint32_t kBaud = 115200;
 
 s::UartLog g_log(s::at<s::UsartRegs>(s::kUsart2Base));
-// Decimal text of v, in one of four rotating buffers: up to four dec() in one say().
+// Decimal text of v (semihost.h's format_int) in one of four rotating buffers: up to four dec()
+// in one say().
 const char* dec(std::uint32_t v) {
-  static char bufs[4][12];
+  static char bufs[4][24];
   static unsigned next = 0;
-  char* buf = bufs[next++ % 4u];
-  char* p = buf + sizeof bufs[0] - 1;
-  *p = '\0';
-  do {
-    *--p = static_cast<char>('0' + v % 10u);
-    v /= 10u;
-  } while (v != 0u && p > buf);
-  return p;
+  return wam::board::format_int(bufs[next++ % 4u], v);
 }
 void say(const char* a, const char* b = "", const char* c = "", const char* d = "") {
   g_log.write(a);
@@ -92,8 +87,8 @@ void pins_for_uart_and_can() {
   alternate(s::at<s::GpioRegs>(s::kGpioBBase), 9, s::gpio::kAfCan);    // CAN1_TX
 }
 
-[[noreturn]] void safe_state(const char* why) {
-  say("wam-fw: ", why, "\n");
+[[noreturn]] void safe_state(const char* what, const char* why) {
+  say("wam-fw: ", what, why, "\n");
   say("wam-fw: safe state: no torque is commanded; fix the cause and reset the board\n");
   for (;;) asm volatile("wfi");
 }
@@ -133,9 +128,7 @@ int wam::board::image_main() {
   say("wam-fw: CAN1: 1 Mbit/s, ", dec(cc.timing.quanta()), " tq per bit, sample point ");
   say(dec(cc.timing.sample_point_permille() / 10u), ".", dec(cc.timing.sample_point_permille() % 10u), " %\n");
   const s::CanInit ci = g_can.init(cc);
-  if (ci != s::CanInit::kOk) safe_state(ci == s::CanInit::kNoController ? "CAN1: no bxCAN answered (initialisation "
-                                                                          "request not acknowledged)"
-                                                                        : s::can_init_name(ci));
+  if (ci != s::CanInit::kOk) safe_state("CAN1: ", s::can_init_name(ci));
   auto& nvic = s::at<s::NvicRegs>(s::kNvicBase);
   s::nvic_enable(nvic, s::irq::kCan1Rx0, 1);
   s::nvic_enable(nvic, s::irq::kCan1Sce, 1);
@@ -147,8 +140,8 @@ int wam::board::image_main() {
   static wam::app::WamBusMaster<float> master(g_can, g_ctl, wam::app::BusMasterConfig{});
   const wam::app::StartupReport rep = master.startup();
   if (!rep.ok()) {
-    say("wam-fw: the WAM did not start: ", wam::app::startup_step_name(rep.failed_step), ", node ");
-    safe_state(dec(rep.node));
+    say("wam-fw: the WAM did not start: ", wam::app::startup_step_name(rep.failed_step), "\n");
+    safe_state("the first node that failed: ", dec(rep.node));
   }
   say("wam-fw: WAM pucks 1-4 in TORQUE mode; holding the arm at ", dec(kRateHz), " Hz\n");
   // 6. The control loop.
@@ -173,7 +166,7 @@ int wam::board::image_main() {
     worst = cycles > worst ? cycles : worst;
     sum += cycles;
     ++n;
-    if (master.state() != wam::app::WamBusMaster<float>::State::kRunning) safe_state("the bus master stopped (missed replies)");
+    if (master.state() != wam::app::WamBusMaster<float>::State::kRunning) safe_state("the bus master stopped: ", "too many missed replies");
     if (n == kRateHz) {
       say("wam-fw: ", dec(ran), " ticks in the last second, ", dec(missed));
       say(" missed deadlines; tick ", have_dwt ? dec(sum / n) : "?", " cycles mean, ");
