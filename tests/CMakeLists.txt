@@ -41,6 +41,7 @@ if(WAM_BUILD_TESTS)
   wam_test(test_float_vs_double LABELS core float)
   wam_test(test_sensing LABELS core)
   wam_test(test_scalar LABELS core float)
+  wam_test(test_fixed LABELS core fixed)
 
   # Zero heap allocations through a control tick: Eigen's runtime check plus a counting
   # operator new and a --wrap'ed malloc family (only this executable's own calls are wrapped,

@@ -1,0 +1,131 @@
+// Q-format fixed point for MCUs without an FPU (Cortex-M3, M0+): the scalar of the fixed-point
+// core (issue 6).
+//
+// Fixed<F> is a signed 32-bit value with F fraction bits: v = raw / 2^F, range
+// [−2^(31−F), 2^(31−F) − 2^−F], resolution 2^−F. Arithmetic widens to 64 bits, rounds to nearest
+// (ties away from zero) and saturates to the range instead of wrapping. Every saturation, and
+// every division by zero (which saturates to ± the largest value, or 0 for 0/0), is counted in
+// FixedStatus, so the core can report it; nothing is undefined behaviour.
+//
+// Conversions are explicit: from_double (rounded, saturated; NaN → 0 and counted),
+// from_raw, to_double. Everything is constexpr and noexcept; the counter is only touched outside
+// constant evaluation.
+#pragma once
+
+#include <cstdint>
+#include <limits>
+
+namespace wam {
+
+// Saturation and division-by-zero events since the last reset(), for all Fixed<F>.
+struct FixedStatus {
+  static inline std::uint32_t saturations = 0;
+  static inline std::uint32_t divisions_by_zero = 0;
+  static void reset() noexcept {
+    saturations = 0;
+    divisions_by_zero = 0;
+  }
+};
+
+template <int F>
+class Fixed {
+  static_assert(F >= 1 && F <= 30, "Fixed<F>: 1 to 30 fraction bits in 32-bit storage");
+
+ public:
+  using Raw = std::int32_t;
+  using Wide = std::int64_t;
+  static constexpr int kFractionBits = F;
+  static constexpr Raw kRawMax = std::numeric_limits<Raw>::max();
+  static constexpr Raw kRawMin = std::numeric_limits<Raw>::min();
+
+  constexpr Fixed() noexcept = default;
+
+  static constexpr Fixed from_raw(Raw r) noexcept {
+    Fixed x;
+    x.raw_ = r;
+    return x;
+  }
+  // Rounded to nearest, saturated.
+  static constexpr Fixed from_double(double v) noexcept {
+    if (!(v == v)) {  // NaN
+      note_saturation();
+      return from_raw(0);
+    }
+    const double scaled = v * static_cast<double>(Wide{1} << F);
+    // Nearest, ties away from zero: ±0.5 then truncation toward zero (in range: |r| < 2^63).
+    const double r = scaled >= 0.0 ? scaled + 0.5 : scaled - 0.5;
+    if (!(r < 9.2e18) || !(r > -9.2e18)) return r > 0.0 ? saturate_hi(true) : saturate_lo(true);
+    return from_wide(static_cast<Wide>(r));
+  }
+  static constexpr Fixed from_int(int v) noexcept { return from_wide(static_cast<Wide>(v) << F); }
+  static constexpr Fixed max() noexcept { return from_raw(kRawMax); }
+  static constexpr Fixed lowest() noexcept { return from_raw(kRawMin); }
+  static constexpr Fixed epsilon() noexcept { return from_raw(1); }
+
+  constexpr Raw raw() const noexcept { return raw_; }
+  constexpr double to_double() const noexcept { return static_cast<double>(raw_) / static_cast<double>(Wide{1} << F); }
+
+  // ---- arithmetic: saturating, rounded ----
+  friend constexpr Fixed operator+(Fixed a, Fixed b) noexcept { return from_wide(Wide{a.raw_} + b.raw_); }
+  friend constexpr Fixed operator-(Fixed a, Fixed b) noexcept { return from_wide(Wide{a.raw_} - b.raw_); }
+  friend constexpr Fixed operator-(Fixed a) noexcept { return from_wide(-Wide{a.raw_}); }
+  friend constexpr Fixed operator*(Fixed a, Fixed b) noexcept {
+    return from_wide(round_shift(Wide{a.raw_} * b.raw_, F));  // |product| < 2^62: exact in 64 bits
+  }
+  friend constexpr Fixed operator/(Fixed a, Fixed b) noexcept {
+    if (b.raw_ == 0) {
+      note_division_by_zero();
+      return a.raw_ > 0 ? max() : (a.raw_ < 0 ? lowest() : from_raw(0));
+    }
+    // (a · 2^F) / b, rounded to nearest: |a · 2^F| < 2^61, exact in 64 bits.
+    const Wide n = Wide{a.raw_} * (Wide{1} << F);
+    const Wide d = b.raw_;
+    const Wide q = n / d, rem = n % d;
+    const bool neg = (n < 0) != (d < 0);
+    const Wide abs_rem2 = 2 * (rem < 0 ? -rem : rem), abs_d = d < 0 ? -d : d;
+    return from_wide(abs_rem2 >= abs_d ? (neg ? q - 1 : q + 1) : q);
+  }
+  constexpr Fixed& operator+=(Fixed b) noexcept { return *this = *this + b; }
+  constexpr Fixed& operator-=(Fixed b) noexcept { return *this = *this - b; }
+  constexpr Fixed& operator*=(Fixed b) noexcept { return *this = *this * b; }
+  constexpr Fixed& operator/=(Fixed b) noexcept { return *this = *this / b; }
+
+  friend constexpr bool operator==(Fixed a, Fixed b) noexcept { return a.raw_ == b.raw_; }
+  friend constexpr bool operator!=(Fixed a, Fixed b) noexcept { return a.raw_ != b.raw_; }
+  friend constexpr bool operator<(Fixed a, Fixed b) noexcept { return a.raw_ < b.raw_; }
+  friend constexpr bool operator<=(Fixed a, Fixed b) noexcept { return a.raw_ <= b.raw_; }
+  friend constexpr bool operator>(Fixed a, Fixed b) noexcept { return a.raw_ > b.raw_; }
+  friend constexpr bool operator>=(Fixed a, Fixed b) noexcept { return a.raw_ >= b.raw_; }
+
+  // A 64-bit value in raw units, saturated to 32 bits (counted when it saturates).
+  static constexpr Fixed from_wide(Wide w) noexcept {
+    if (w > kRawMax) return saturate_hi(true);
+    if (w < kRawMin) return saturate_lo(true);
+    return from_raw(static_cast<Raw>(w));
+  }
+  // w / 2^s rounded to nearest, ties away from zero.
+  static constexpr Wide round_shift(Wide w, int s) noexcept {
+    const Wide half = Wide{1} << (s - 1);
+    return w >= 0 ? (w + half) >> s : -((-w + half) >> s);
+  }
+
+ private:
+  static constexpr void note_saturation() noexcept {
+    if (!__builtin_is_constant_evaluated()) ++FixedStatus::saturations;
+  }
+  static constexpr void note_division_by_zero() noexcept {
+    if (!__builtin_is_constant_evaluated()) ++FixedStatus::divisions_by_zero;
+  }
+  static constexpr Fixed saturate_hi(bool count) noexcept {
+    if (count) note_saturation();
+    return max();
+  }
+  static constexpr Fixed saturate_lo(bool count) noexcept {
+    if (count) note_saturation();
+    return lowest();
+  }
+
+  Raw raw_ = 0;
+};
+
+}  // namespace wam

@@ -1,0 +1,130 @@
+// Fixed<F> (fixed.h) against int64 and long double references: rounding, saturation at both
+// ends, division by zero, the smallest and largest values, and the saturation counters.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <random>
+
+#include "wam/core/fixed.h"
+
+namespace {
+
+using wam::Fixed;
+using wam::FixedStatus;
+
+// The exact result in raw units, rounded to nearest with ties away from zero, then clamped.
+template <int F>
+std::int64_t clamp_raw(long double v, bool* saturated) {
+  const long double r = v >= 0 ? std::floor(v + 0.5L) : -std::floor(-v + 0.5L);
+  *saturated = r > INT32_MAX || r < INT32_MIN;
+  if (r > INT32_MAX) return INT32_MAX;
+  if (r < INT32_MIN) return INT32_MIN;
+  return static_cast<std::int64_t>(r);
+}
+
+template <int F>
+void check_random_arithmetic(std::uint32_t seed) {
+  using X = Fixed<F>;
+  std::mt19937 rng(seed);
+  std::uniform_int_distribution<std::int32_t> any(INT32_MIN, INT32_MAX);
+  std::uniform_int_distribution<std::int32_t> small(-(1 << (F / 2 + 8)), 1 << (F / 2 + 8));
+  const long double one = std::ldexp(1.0L, F);
+  for (int k = 0; k < 200000; ++k) {
+    // Half the draws over the whole range (saturating often), half near the scale (rarely).
+    const std::int32_t ra = (k & 1) ? any(rng) : small(rng), rb = (k & 2) ? any(rng) : small(rng);
+    const X a = X::from_raw(ra), b = X::from_raw(rb);
+    bool sat = false;
+    FixedStatus::reset();
+    ASSERT_EQ((a + b).raw(), clamp_raw<F>(static_cast<long double>(ra) + rb, &sat)) << ra << " + " << rb;
+    EXPECT_EQ(FixedStatus::saturations, sat ? 1u : 0u);
+    FixedStatus::reset();
+    ASSERT_EQ((a - b).raw(), clamp_raw<F>(static_cast<long double>(ra) - rb, &sat)) << ra << " - " << rb;
+    EXPECT_EQ(FixedStatus::saturations, sat ? 1u : 0u);
+    FixedStatus::reset();
+    ASSERT_EQ((a * b).raw(), clamp_raw<F>(static_cast<long double>(ra) * rb / one, &sat)) << ra << " * " << rb;
+    EXPECT_EQ(FixedStatus::saturations, sat ? 1u : 0u);
+    if (rb != 0) {
+      FixedStatus::reset();
+      ASSERT_EQ((a / b).raw(), clamp_raw<F>(static_cast<long double>(ra) * one / rb, &sat)) << ra << " / " << rb;
+      EXPECT_EQ(FixedStatus::saturations, sat ? 1u : 0u);
+    }
+  }
+}
+
+TEST(Fixed, ArithmeticMatchesTheLongDoubleReferenceQ16) { check_random_arithmetic<16>(1); }
+TEST(Fixed, ArithmeticMatchesTheLongDoubleReferenceQ24) { check_random_arithmetic<24>(2); }
+TEST(Fixed, ArithmeticMatchesTheLongDoubleReferenceQ30) { check_random_arithmetic<30>(3); }
+
+TEST(Fixed, ConversionsRoundToNearestTiesAwayFromZero) {
+  using X = Fixed<4>;  // resolution 1/16
+  EXPECT_EQ(X::from_double(1.0 / 32).raw(), 1);    // 0.5 raw → 1
+  EXPECT_EQ(X::from_double(-1.0 / 32).raw(), -1);  // −0.5 raw → −1
+  EXPECT_EQ(X::from_double(1.0 / 33).raw(), 0);
+  EXPECT_EQ(X::from_double(2.53125).raw(), 41);    // 40.5 → 41
+  EXPECT_EQ(X::from_double(-2.53125).raw(), -41);
+  EXPECT_DOUBLE_EQ(X::from_raw(41).to_double(), 2.5625);
+  EXPECT_EQ(X::from_int(-3).raw(), -48);
+  using Q = Fixed<16>;
+  for (double v : {0.0, 1e-5, -1e-5, 0.123456789, -3.75, 32767.99998, -32768.0}) {
+    EXPECT_LE(std::fabs(Q::from_double(v).to_double() - v), 0.5 / 65536 + 1e-12) << v;
+  }
+}
+
+TEST(Fixed, SaturatesAtBothEndsAndCountsIt) {
+  using Q = Fixed<16>;
+  FixedStatus::reset();
+  EXPECT_EQ(Q::from_double(40000.0), Q::max());
+  EXPECT_EQ(Q::from_double(-40000.0), Q::lowest());
+  EXPECT_EQ(Q::from_double(1e300), Q::max());
+  EXPECT_EQ(Q::from_double(-INFINITY), Q::lowest());
+  EXPECT_EQ(Q::from_double(NAN).raw(), 0);
+  EXPECT_EQ(FixedStatus::saturations, 5u);
+  FixedStatus::reset();
+  EXPECT_EQ(Q::from_double(Q::max().to_double()), Q::max());        // the largest value itself: no saturation
+  EXPECT_EQ(Q::from_double(Q::lowest().to_double()), Q::lowest());
+  EXPECT_EQ(Q::from_double(Q::max().to_double() + 0.4 / 65536), Q::max());  // rounds to max: representable
+  EXPECT_EQ(FixedStatus::saturations, 0u);
+  EXPECT_EQ(Q::from_double(Q::max().to_double() + 0.6 / 65536), Q::max());  // rounds past it: saturates
+  EXPECT_EQ(FixedStatus::saturations, 1u);
+  FixedStatus::reset();
+  EXPECT_EQ(FixedStatus::saturations, 0u);
+  EXPECT_EQ(Q::max() + Q::epsilon(), Q::max());
+  EXPECT_EQ(Q::lowest() - Q::epsilon(), Q::lowest());
+  EXPECT_EQ(-Q::lowest(), Q::max());  // −(−2^15) does not fit
+  EXPECT_EQ(Q::lowest() * Q::from_int(-1), Q::max());
+  EXPECT_EQ(Q::max() * Q::max(), Q::max());
+  EXPECT_EQ(Q::lowest() * Q::max(), Q::lowest());
+  EXPECT_EQ(FixedStatus::saturations, 6u);
+  EXPECT_EQ(Q::max() - Q::max(), Q::from_raw(0));
+  EXPECT_EQ(Q::epsilon() * Q::epsilon(), Q::from_raw(0));  // 2^-32 rounds to 0: underflow is not saturation
+  EXPECT_EQ(FixedStatus::saturations, 6u);
+}
+
+TEST(Fixed, DivisionByZeroSaturatesAndIsCounted) {
+  using Q = Fixed<16>;
+  FixedStatus::reset();
+  EXPECT_EQ(Q::from_int(3) / Q::from_raw(0), Q::max());
+  EXPECT_EQ(Q::from_int(-3) / Q::from_raw(0), Q::lowest());
+  EXPECT_EQ(Q::from_raw(0) / Q::from_raw(0), Q::from_raw(0));
+  EXPECT_EQ(FixedStatus::divisions_by_zero, 3u);
+  EXPECT_EQ(Q::from_int(1) / Q::epsilon(), Q::max());  // 2^16 does not fit
+  EXPECT_EQ(FixedStatus::saturations, 1u);
+  EXPECT_EQ(Q::from_int(7) / Q::from_int(2), Q::from_double(3.5));
+  EXPECT_EQ(Q::from_int(-7) / Q::from_int(2), Q::from_double(-3.5));
+  EXPECT_EQ(Q::from_raw(1) / Q::from_int(2), Q::from_raw(1));    // 0.5 raw → 1 (away from zero)
+  EXPECT_EQ(Q::from_raw(-1) / Q::from_int(2), Q::from_raw(-1));
+}
+
+TEST(Fixed, IsConstexprAndCountsNothingAtCompileTime) {
+  using Q = Fixed<16>;
+  constexpr Q a = Q::from_double(1.5), b = Q::from_double(-0.25);
+  static_assert((a * b).raw() == -24576, "1.5 · −0.25 = −0.375");
+  static_assert((a / b).raw() == -6 * 65536, "1.5 / −0.25 = −6");
+  static_assert((Q::max() + a) == Q::max(), "saturation in a constant expression");
+  static_assert(Q::from_double(1e9) == Q::max(), "saturating conversion in a constant expression");
+  static_assert(noexcept(a * b) && noexcept(a / b), "noexcept");
+  SUCCEED();
+}
+
+}  // namespace
