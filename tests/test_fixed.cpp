@@ -128,3 +128,76 @@ TEST(Fixed, IsConstexprAndCountsNothingAtCompileTime) {
 }
 
 }  // namespace
+
+// ---- fixed_math.h ---------------------------------------------------------------------------------
+#include "wam/core/fixed_math.h"
+
+namespace {
+
+TEST(FixedMath, IntegerSquareRootIsRoundedExactly) {
+  for (std::uint64_t v : {0ull, 1ull, 2ull, 3ull, 4ull, 15ull, 16ull, 17ull, 1ull << 40, (1ull << 62) - 1, ~0ull >> 1}) {
+    const long double r = std::sqrt(static_cast<long double>(v));
+    EXPECT_EQ(wam::isqrt_round(v), static_cast<std::uint64_t>(std::floor(r + 0.5L))) << v;
+  }
+  std::mt19937_64 rng(7);
+  for (int k = 0; k < 100000; ++k) {
+    const std::uint64_t v = rng() >> (rng() % 40);
+    const long double r = std::sqrt(static_cast<long double>(v));
+    ASSERT_EQ(wam::isqrt_round(v), static_cast<std::uint64_t>(std::floor(r + 0.5L))) << v;
+  }
+}
+
+template <int F>
+double sqrt_max_error() {
+  using X = Fixed<F>;
+  std::mt19937 rng(F);
+  std::uniform_int_distribution<std::int32_t> pos(0, INT32_MAX);
+  double worst = 0.0;
+  for (int k = 0; k < 200000; ++k) {
+    const X x = X::from_raw(pos(rng) >> (k % 31));
+    worst = std::max(worst, std::fabs(wam::sqrt(x).to_double() - std::sqrt(x.to_double())));
+  }
+  return worst;
+}
+
+TEST(FixedMath, SqrtWithinHalfAUnit) {
+  const double e16 = sqrt_max_error<16>(), e24 = sqrt_max_error<24>();
+  std::printf("[ max err ] fixed sqrt: Q16 %.3g (half unit %.3g), Q24 %.3g (half unit %.3g)\n", e16, 0.5 / 65536, e24,
+              0.5 / 16777216);
+  EXPECT_LE(e16, 0.5 / 65536 + 1e-12);
+  EXPECT_LE(e24, 0.5 / 16777216 + 1e-12);
+  wam::FixedMathStatus::domain_errors = 0;
+  EXPECT_EQ(wam::sqrt(Fixed<16>::from_int(-1)).raw(), 0);
+  EXPECT_EQ(wam::FixedMathStatus::domain_errors, 1u);
+  static_assert(wam::sqrt(Fixed<16>::from_int(9)) == Fixed<16>::from_int(3), "constexpr");
+}
+
+template <int F>
+double sincos_max_error(double lo, double hi) {
+  using X = Fixed<F>;
+  double worst = 0.0;
+  const int n = 200000;
+  for (int k = 0; k <= n; ++k) {
+    const X x = X::from_double(lo + (hi - lo) * k / n);
+    X s, c;
+    wam::sincos(x, s, c);
+    const double a = x.to_double();
+    worst = std::max({worst, std::fabs(s.to_double() - std::sin(a)), std::fabs(c.to_double() - std::cos(a))});
+  }
+  return worst;
+}
+
+TEST(FixedMath, CordicSinCosWithinTheirBounds) {
+  const double e16 = sincos_max_error<16>(-10.0, 10.0), e24 = sincos_max_error<24>(-10.0, 10.0),
+               e29 = sincos_max_error<29>(-3.9, 3.9), e16big = sincos_max_error<16>(-30000.0, 30000.0);
+  std::printf("[ max err ] fixed sincos over [-10, 10] rad: Q16 %.3g, Q24 %.3g; Q29 over [-3.9, 3.9]: %.3g; "
+              "Q16 over [-3e4, 3e4]: %.3g\n", e16, e24, e29, e16big);
+  // Measured: Q16 0.50 unit, Q24 0.71 unit, Q29 8.6 units (CORDIC's own 2^-29 floor), Q16 at
+  // ±3e4 rad 0.57 unit (the reduction by k·π in Q29).
+  EXPECT_LE(e16, 0.6 / 65536);
+  EXPECT_LE(e24, 1.0 / 16777216);
+  EXPECT_LE(e29, 2.5e-8);
+  EXPECT_LE(e16big, 0.6 / 65536);
+}
+
+}  // namespace
