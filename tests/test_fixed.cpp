@@ -201,3 +201,48 @@ TEST(FixedMath, CordicSinCosWithinTheirBounds) {
 }
 
 }  // namespace
+
+// ---- the core's kinematics and dynamics, unchanged, in Fixed<22> ---------------------------------
+#include "wam/core/fixed_eigen.h"
+#include "wam/core/model_terms.h"
+
+namespace {
+
+TEST(FixedCore, KinematicsAndDynamicsCompileUnchangedAndTrackDouble) {
+  using X = Fixed<22>;  // range ±512: the largest term, a link's weight in the RNEA, is under 100 N
+  const auto md = wam::make_wam4_model<double>();
+  const auto mx = wam::make_wam4_model<X>();
+  std::mt19937 rng(11);
+  double wp = 0, wj = 0, wh = 0, wc = 0;
+  FixedStatus::reset();
+  for (int k = 0; k < 2000; ++k) {
+    wam::Vec<double, 4> q, dq;
+    wam::Vec<X, 4> qx, dqx;
+    for (int i = 0; i < 4; ++i) {
+      q(i) = std::uniform_real_distribution<double>(md.q_min(i), md.q_max(i))(rng);
+      dq(i) = std::uniform_real_distribution<double>(-2.0, 2.0)(rng);
+      qx(i) = X::from_double(q(i));
+      dqx(i) = X::from_double(dq(i));
+    }
+    wam::Vec3<X> g;
+    for (int i = 0; i < 3; ++i) g(i) = X::from_double(md.gravity(i));
+    const auto td = wam::update_control_terms(md, q, dq, md.gravity);
+    const auto tx = wam::update_control_terms(mx, qx, dqx, g);
+    for (int i = 0; i < 3; ++i) wp = std::max(wp, std::fabs(tx.fk.tool.p(i).to_double() - td.fk.tool.p(i)));
+    for (int r = 0; r < 6; ++r)
+      for (int c = 0; c < 4; ++c) wj = std::max(wj, std::fabs(tx.J(r, c).to_double() - td.J(r, c)));
+    for (int r = 0; r < 4; ++r) {
+      for (int c = 0; c < 4; ++c) wh = std::max(wh, std::fabs(tx.H(r, c).to_double() - td.H(r, c)));
+      wc = std::max(wc, std::fabs(tx.C(r).to_double() - td.C(r)));
+    }
+  }
+  std::printf("[ max err ] Q22 against double, 2000 states: tool point %.3g m, J %.3g, H %.3g kg m^2, C %.3g N m; "
+              "%u saturations\n", wp, wj, wh, wc, FixedStatus::saturations);
+  EXPECT_EQ(FixedStatus::saturations, 0u);
+  EXPECT_LT(wp, 2e-6);
+  EXPECT_LT(wj, 2e-6);
+  EXPECT_LT(wh, 1e-5);
+  EXPECT_LT(wc, 1e-4);  // a puck torque unit is 0.0067-0.016 N m
+}
+
+}  // namespace

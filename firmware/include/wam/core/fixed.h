@@ -39,6 +39,8 @@ class Fixed {
   static constexpr Raw kRawMin = std::numeric_limits<Raw>::min();
 
   constexpr Fixed() noexcept = default;
+  // An integer, exactly (saturated): what the core's S(0), S(1) literals need.
+  explicit constexpr Fixed(int v) noexcept : raw_(from_int(v).raw_) {}
 
   static constexpr Fixed from_raw(Raw r) noexcept {
     Fixed x;
