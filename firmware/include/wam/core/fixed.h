@@ -92,6 +92,11 @@ class Fixed {
   constexpr Fixed& operator*=(Fixed b) noexcept { return *this = *this * b; }
   constexpr Fixed& operator/=(Fixed b) noexcept { return *this = *this / b; }
 
+  // Integer literals, exactly: Eigen's eigen-solver (Fisher's projector, Eq. 48) compares with
+  // and assigns 0 and 1. Nothing else converts implicitly.
+  constexpr Fixed& operator=(int v) noexcept { return *this = Fixed(v); }
+  friend constexpr bool operator==(Fixed a, int b) noexcept { return a == Fixed(b); }
+  friend constexpr bool operator!=(Fixed a, int b) noexcept { return a != Fixed(b); }
   friend constexpr bool operator==(Fixed a, Fixed b) noexcept { return a.raw_ == b.raw_; }
   friend constexpr bool operator!=(Fixed a, Fixed b) noexcept { return a.raw_ != b.raw_; }
   friend constexpr bool operator<(Fixed a, Fixed b) noexcept { return a.raw_ < b.raw_; }

@@ -18,6 +18,14 @@ template <int F>
 constexpr bool isfinite(Fixed<F>) noexcept {
   return true;  // every Fixed value is finite; overflow saturates and is counted instead
 }
+template <int F>
+constexpr bool isnan(Fixed<F>) noexcept {
+  return false;
+}
+template <int F>
+constexpr bool isinf(Fixed<F>) noexcept {
+  return false;
+}
 
 template <int F>
 struct ScalarMath<Fixed<F>> {
