@@ -77,26 +77,26 @@ template <typename S, typename Timer, typename Elapsed>
 SelftestReport run_selftest(HybridController<S>& ctl, const GoldenSet& set, Timer&& timer, Elapsed&& elapsed) {
   SelftestReport r;
   HybridConfig<S> hc = HybridConfig<S>::wam4_default();
-  hc.period_s = static_cast<S>(set.period_s);
+  hc.period_s = sc<S>(set.period_s);
   if (ctl.configure(hc) != Status::kOk) return r;
-  const Vec3<S> n(static_cast<S>(set.plane_normal[0]), static_cast<S>(set.plane_normal[1]),
-                  static_cast<S>(set.plane_normal[2]));
-  const Vec3<S> p(static_cast<S>(set.plane_point[0]), static_cast<S>(set.plane_point[1]),
-                  static_cast<S>(set.plane_point[2]));
+  const Vec3<S> n(sc<S>(set.plane_normal[0]), sc<S>(set.plane_normal[1]),
+                  sc<S>(set.plane_normal[2]));
+  const Vec3<S> p(sc<S>(set.plane_point[0]), sc<S>(set.plane_point[1]),
+                  sc<S>(set.plane_point[2]));
   if (ctl.set_plane_contact(n, p) != Status::kOk) return r;
   for (int k = 0; k < set.count; ++k) {
     const GoldenVector& g = set.vectors[k];
     TickInput<S> in;
     for (int i = 0; i < 4; ++i) {
-      in.q(i) = static_cast<S>(g.q[i]);
-      in.dq(i) = static_cast<S>(g.dq[i]);
-      in.qd(i) = static_cast<S>(g.qd[i]);
-      in.dqd(i) = static_cast<S>(g.dqd[i]);
-      in.ddqd(i) = static_cast<S>(g.ddqd[i]);
+      in.q(i) = sc<S>(g.q[i]);
+      in.dq(i) = sc<S>(g.dq[i]);
+      in.qd(i) = sc<S>(g.qd[i]);
+      in.dqd(i) = sc<S>(g.dqd[i]);
+      in.ddqd(i) = sc<S>(g.ddqd[i]);
     }
     for (int i = 0; i < 6; ++i) {
-      in.wrench_measured(i) = static_cast<S>(g.wrench_measured[i]);
-      in.wrench_desired(i) = static_cast<S>(g.wrench_desired[i]);
+      in.wrench_measured(i) = sc<S>(g.wrench_measured[i]);
+      in.wrench_desired(i) = sc<S>(g.wrench_desired[i]);
     }
     ctl.reset_integral();
     const auto t0 = timer();
@@ -110,13 +110,13 @@ SelftestReport run_selftest(HybridController<S>& ctl, const GoldenSet& set, Time
     else r.other.add(dt);
     ++r.vectors;
     bool finite = true;
-    for (int i = 0; i < 4; ++i) finite = finite && out.tau(i) == out.tau(i) && out.tau(i) - out.tau(i) == S(0);
+    for (int i = 0; i < 4; ++i) finite = finite && isfinite_<S>(out.tau(i));
     if (!finite) ++r.non_finite;
     if (g.status == 0u) {
       ++r.compared;
       if (st & kSelftestFaultMask) ++r.status_mismatches;
       for (int i = 0; i < 4; ++i) {
-        const double d = static_cast<double>(out.tau(i)) - g.tau[i];
+        const double d = ScalarMath<S>::to_double(out.tau(i)) - g.tau[i];
         const double a = d < 0 ? -d : d;
         if (a > r.max_dev_nm) {
           r.max_dev_nm = a;
