@@ -1,25 +1,47 @@
 # Board support and the firmware images (cross builds only: see toolchains/).
 #
-# The self-test image needs the golden vectors from the host's double build:
+# The self-test images need the golden vectors from the host's double build:
 #   -DWAM_GOLDEN_HEADER=<file written by wam-golden>   (scripts/test does this for the presets)
-add_library(wam_board_stm32f4 STATIC stm32f4/startup.cpp common/semihost.cpp stm32f4/clock.cpp stm32f4/bxcan.cpp)
-target_include_directories(wam_board_stm32f4 PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(wam_board_stm32f4 PUBLIC wam::core)
-wam_warnings(wam_board_stm32f4)
+#
+# A board is a library wam_board_<board>: its start-up (vector table, Reset_Handler), the
+# Cortex-M run time every board shares (common/cortex_m_rt: fault handlers, reset sequence,
+# heap trap), semihosting and its drivers; its linker script is the library's property
+# WAM_LINKER_SCRIPT (which INCLUDEs common/cortex_m_sections.ld).
+set(_wam_common_board_sources common/cortex_m_rt.cpp common/semihost.cpp)
+# wam_default(<var> <value>): <var> = <value> unless set (a function's optional argument).
+macro(wam_default var)
+  if(NOT ${var})
+    set(${var} ${ARGN})
+  endif()
+endmacro()
+function(wam_board board ld)
+  add_library(wam_board_${board} STATIC ${ARGN} ${_wam_common_board_sources})
+  target_include_directories(wam_board_${board} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(wam_board_${board} PUBLIC wam::core)
+  set_target_properties(wam_board_${board} PROPERTIES WAM_LINKER_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/${ld})
+  wam_warnings(wam_board_${board})
+endfunction()
+
+# The STM32F405 (netduinoplus2 in QEMU): every core's tick probe and the Cortex-M4F images.
+wam_board(stm32f4 stm32f4/stm32f405.ld stm32f4/startup.cpp stm32f4/clock.cpp stm32f4/bxcan.cpp)
 
 set(WAM_GOLDEN_HEADER "" CACHE FILEPATH "golden_vectors.h from wam-golden (host build)")
-# wam_image(<name> SOURCES ...): an ELF for the STM32F405 with its map file, .bin and size report.
+# wam_image(<name> [BOARD <board>] SOURCES ...): an ELF for the board (default stm32f4) with its
+# map file, .bin and size report.
 function(wam_image name)
-  cmake_parse_arguments(A "" "" "SOURCES" ${ARGN})
+  cmake_parse_arguments(A "" "BOARD" "SOURCES" ${ARGN})
+  wam_default(A_BOARD stm32f4)
+  set(board wam_board_${A_BOARD})
+  get_target_property(ld ${board} WAM_LINKER_SCRIPT)
   add_executable(${name} ${A_SOURCES})
-  set_target_properties(${name} PROPERTIES SUFFIX ".elf")
-  target_link_libraries(${name} PRIVATE wam_board_stm32f4 wam::core)
+  set_target_properties(${name} PROPERTIES SUFFIX ".elf" WAM_BOARD ${board})
+  target_link_libraries(${name} PRIVATE ${board} wam::core)
   target_compile_definitions(${name} PRIVATE EIGEN_NO_MALLOC)
   target_link_options(${name} PRIVATE
-    -T${CMAKE_CURRENT_SOURCE_DIR}/stm32f4/stm32f405.ld
+    -T${ld} -L${CMAKE_CURRENT_SOURCE_DIR}/common
     -Wl,--wrap=malloc -Wl,--wrap=free -Wl,--wrap=calloc -Wl,--wrap=realloc
     -Wl,-Map=$<TARGET_FILE:${name}>.map -Wl,--print-memory-usage)
-  set_target_properties(${name} PROPERTIES LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/stm32f4/stm32f405.ld)
+  set_target_properties(${name} PROPERTIES LINK_DEPENDS "${ld};${CMAKE_CURRENT_SOURCE_DIR}/common/cortex_m_sections.ld")
   wam_warnings(${name})
   add_custom_command(TARGET ${name} POST_BUILD
     COMMAND ${CMAKE_OBJCOPY} -O binary $<TARGET_FILE:${name}> $<TARGET_FILE_DIR:${name}>/${name}.bin
@@ -27,26 +49,33 @@ function(wam_image name)
     VERBATIM)
 endfunction()
 
-# wam_image_checks(<image> [TICK] [STACK_ARGS ...]): ctest <image>_image_check (the link map: no
-# heap, exceptions or iostream; flash and static RAM within budget) and <image>_stack_depth (the
-# worst-case stack from Reset_Handler, and with TICK of HybridController<float>::tick, within
+# wam_image_checks(<image> [TICK [SCALAR <type>]] [FLASH_BUDGET <bytes>] [RAM_BUDGET <bytes>]
+#                  [STACK_ARGS ...]): ctest <image>_image_check (the link map: no heap,
+# exceptions or iostream; flash and static RAM within budget, by default WAM_FLASH_BUDGET and
+# WAM_RAM_BUDGET) and <image>_stack_depth (the worst-case stack from Reset_Handler, and with TICK
+# of HybridController<SCALAR>::tick (SCALAR as the demangler spells it, default float), within
 # budget; STACK_ARGS go on to scripts/stack-depth: more roots, --indirect targets).
 function(wam_image_checks name)
-  cmake_parse_arguments(A "TICK" "" "STACK_ARGS" ${ARGN})
+  cmake_parse_arguments(A "TICK" "SCALAR;FLASH_BUDGET;RAM_BUDGET" "STACK_ARGS" ${ARGN})
+  wam_default(A_SCALAR float)
+  wam_default(A_FLASH_BUDGET ${WAM_FLASH_BUDGET})
+  wam_default(A_RAM_BUDGET ${WAM_RAM_BUDGET})
+  get_target_property(board ${name} WAM_BOARD)
   add_test(NAME ${name}_image_check
-    COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/check-image --flash-budget ${WAM_FLASH_BUDGET}
-            --ram-budget ${WAM_RAM_BUDGET} $<TARGET_FILE:${name}>)
+    COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/check-image --flash-budget ${A_FLASH_BUDGET}
+            --ram-budget ${A_RAM_BUDGET} $<TARGET_FILE:${name}>)
   set_tests_properties(${name}_image_check PROPERTIES LABELS "mcu;image")
   set(tick_args "")
   if(A_TICK)
-    set(tick_args --root "HybridController<float>::tick" --budget "HybridController<float>::tick=${WAM_TICK_STACK_BUDGET}")
+    set(tick "HybridController<${A_SCALAR}>::tick")
+    set(tick_args --root "${tick}" --budget "${tick}=${WAM_TICK_STACK_BUDGET}")
   endif()
   # The call graphs (-fcallgraph-info=su, toolchains/arm-none-eabi.cmake) of the core's, the
   # board's and the image's own objects.
   add_test(NAME ${name}_stack_depth
     COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/stack-depth ${tick_args}
             --root Reset_Handler --budget Reset_Handler=${WAM_IMAGE_STACK_BUDGET} ${A_STACK_ARGS}
-            ${PROJECT_BINARY_DIR}/firmware $<TARGET_FILE_DIR:wam_board_stm32f4>/CMakeFiles/wam_board_stm32f4.dir
+            ${PROJECT_BINARY_DIR}/firmware $<TARGET_FILE_DIR:${board}>/CMakeFiles/${board}.dir
             $<TARGET_FILE_DIR:${name}>/CMakeFiles/${name}.dir)
   set_tests_properties(${name}_stack_depth PROPERTIES LABELS "mcu;image;stack")
 endfunction()
@@ -63,6 +92,13 @@ enable_testing()
 # its stack depth bounded.
 wam_image(tick_probe SOURCES probes/tick_main.cpp)
 wam_image_checks(tick_probe TICK)
+
+if(WAM_GOLDEN_HEADER)
+  if(NOT EXISTS "${WAM_GOLDEN_HEADER}")
+    message(FATAL_ERROR "WAM_GOLDEN_HEADER '${WAM_GOLDEN_HEADER}' does not exist (build wam-golden on the host and run it; scripts/test does)")
+  endif()
+  get_filename_component(_golden_dir "${WAM_GOLDEN_HEADER}" DIRECTORY)
+endif()
 
 if(NOT WAM_MCU_CORE STREQUAL "cortex-m4f")
   message(STATUS "WAM_MCU_CORE=${WAM_MCU_CORE}: the STM32F405 images (cortex-m4f) are not built")
@@ -92,10 +128,6 @@ add_test(NAME check_image_catches_the_forbidden
 set_tests_properties(check_image_catches_the_forbidden PROPERTIES LABELS "mcu;image")
 
 if(WAM_GOLDEN_HEADER)
-  if(NOT EXISTS "${WAM_GOLDEN_HEADER}")
-    message(FATAL_ERROR "WAM_GOLDEN_HEADER '${WAM_GOLDEN_HEADER}' does not exist (build wam-golden on the host and run it; scripts/test does)")
-  endif()
-  get_filename_component(_golden_dir "${WAM_GOLDEN_HEADER}" DIRECTORY)
   wam_image(selftest SOURCES stm32f4/selftest_main.cpp)
   target_include_directories(selftest PRIVATE ${_golden_dir})
   set_property(TARGET selftest APPEND PROPERTY LINK_DEPENDS ${WAM_GOLDEN_HEADER})
