@@ -29,7 +29,7 @@ if(NOT CMAKE_CROSSCOMPILING)
 else()
   enable_language(C ASM)
   enable_testing()
-  add_subdirectory(board)  # every core: the tick probe; the Cortex-M4F: the STM32F405 images
+  add_subdirectory(board)  # every core: the tick probe; M4F: the STM32F405 images; M3: the mps2-an385 self-test
 endif()
 
 if(WAM_BUILD_TESTS OR WAM_BUILD_BENCH)

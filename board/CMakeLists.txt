@@ -100,6 +100,52 @@ if(WAM_GOLDEN_HEADER)
   get_filename_component(_golden_dir "${WAM_GOLDEN_HEADER}" DIRECTORY)
 endif()
 
+# The Cortex-M3: the self-test on QEMU's mps2-an385 (Arm's AN385 FPGA image: code memory at 0,
+# data at 0x20000000; board/mps2_an385/), with the core's scalar a parameter.
+if(WAM_MCU_CORE STREQUAL "cortex-m3")
+  wam_board(mps2_an385 mps2_an385/mps2_an385.ld mps2_an385/startup.cpp)
+
+  # A self-test image carries 32,256 bytes of golden vectors (192 of 168 bytes) that no firmware
+  # image has: its flash budget is the images' 128 KiB plus 32 KiB for them. The float image
+  # would fit either (115,896 bytes); a Fixed<22> build of the fixed-point core as first
+  # committed took 133,752.
+  set(WAM_M3_SELFTEST_FLASH_BUDGET 163840 CACHE STRING "flash bytes of a Cortex-M3 self-test image: 128 KiB + 32 KiB of golden vectors")
+
+  # wam_m3_selftest(<name> [FIXED <fraction bits>] [BUDGET <instructions> | BUDGET none]
+  #                 [FLASH_BUDGET <bytes>] [RAM_BUDGET <bytes>]): the self-test image <name> for
+  # mps2-an385, its core in float (software) or in wam::Fixed<bits> (WAM_SELFTEST_FIXED). ctest
+  # <name>_qemu runs it under -icount and passes when it passes, with its timer calibration
+  # within 0.1 % of the 25 MHz SYSCLK and, unless BUDGET is none (the default: the counts are
+  # only reported), the plain and damped ticks within BUDGET instructions; <name>_image_check
+  # and <name>_stack_depth as for every image, within WAM_M3_SELFTEST_FLASH_BUDGET and
+  # WAM_RAM_BUDGET unless given.
+  function(wam_m3_selftest name)
+    cmake_parse_arguments(A "" "FIXED;BUDGET;FLASH_BUDGET;RAM_BUDGET" "" ${ARGN})
+    wam_default(A_BUDGET none)
+    wam_default(A_FLASH_BUDGET ${WAM_M3_SELFTEST_FLASH_BUDGET})
+    wam_default(A_RAM_BUDGET ${WAM_RAM_BUDGET})
+    wam_image(${name} BOARD mps2_an385 SOURCES mps2_an385/selftest_main.cpp)
+    target_include_directories(${name} PRIVATE ${_golden_dir})
+    set_property(TARGET ${name} APPEND PROPERTY LINK_DEPENDS ${WAM_GOLDEN_HEADER})
+    set(scalar float)
+    if(A_FIXED)
+      target_compile_definitions(${name} PRIVATE WAM_SELFTEST_FIXED=${A_FIXED})
+      set(scalar "wam::Fixed<${A_FIXED}> ")  # as the demangler spells HybridController<wam::Fixed<22> >
+    endif()
+    add_test(NAME ${name}_qemu COMMAND ${PROJECT_SOURCE_DIR}/tests/mcu/selftest_qemu.sh --calibrated
+             ${PROJECT_SOURCE_DIR}/scripts/run-qemu $<TARGET_FILE:${name}> ${A_BUDGET} --machine mps2-an385)
+    set_tests_properties(${name}_qemu PROPERTIES LABELS "mcu;qemu;selftest" TIMEOUT 180)
+    wam_image_checks(${name} TICK SCALAR "${scalar}" FLASH_BUDGET ${A_FLASH_BUDGET} RAM_BUDGET ${A_RAM_BUDGET})
+  endfunction()
+
+  if(WAM_GOLDEN_HEADER)
+    # Software float: about 23 times the M4F's instructions, reported, not budgeted.
+    wam_m3_selftest(selftest_m3)
+  else()
+    message(STATUS "WAM_GOLDEN_HEADER not set: the Cortex-M3 self-test image is not built")
+  endif()
+endif()
+
 if(NOT WAM_MCU_CORE STREQUAL "cortex-m4f")
   message(STATUS "WAM_MCU_CORE=${WAM_MCU_CORE}: the STM32F405 images (cortex-m4f) are not built")
   return()

@@ -83,4 +83,27 @@ char* format_sci(char* buf, double v, int digits) {
   return buf;
 }
 
+char* format_fixed(char* buf, double v, int decimals) {
+  if (decimals < 0) decimals = 0;
+  if (decimals > 6) decimals = 6;
+  long long scale = 1;
+  for (int i = 0; i < decimals; ++i) scale *= 10;
+  const bool neg = v < 0;
+  const long long m = static_cast<long long>((neg ? -v : v) * static_cast<double>(scale) + 0.5);
+  int k = 0;
+  if (neg && m != 0) buf[k++] = '-';
+  format_int(buf + k, m / scale);
+  while (buf[k] != '\0') ++k;
+  if (decimals > 0) {
+    buf[k++] = '.';
+    long long f = m % scale;
+    for (long long d = scale / 10; d > 0; d /= 10) {
+      buf[k++] = static_cast<char>('0' + f / d);
+      f %= d;
+    }
+  }
+  buf[k] = '\0';
+  return buf;
+}
+
 }  // namespace wam::board

@@ -18,5 +18,7 @@ void semihost_write(const char* s);
 char* format_int(char* buf, long long v);
 // v in scientific notation with `digits` significant digits (1..9), e.g. 1.234e-04.
 char* format_sci(char* buf, double v, int digits = 4);
+// v with `decimals` digits after the point (0..6), rounded, e.g. 40.000; |v| < 9e12.
+char* format_fixed(char* buf, double v, int decimals);
 
 }  // namespace wam::board
