@@ -42,6 +42,10 @@ if(WAM_BUILD_TESTS)
   wam_test(test_sensing LABELS core)
   wam_test(test_scalar LABELS core float)
   wam_test(test_fixed LABELS core fixed)
+  # The fixed-point core: the range study and its accuracy in puck units (the contact task's
+  # plan comes from the simulator's planner, the puck conversion from the CAN layer).
+  wam_test(test_fixed_core LABELS core fixed)
+  target_link_libraries(test_fixed_core PRIVATE wam::sim)
 
   # Zero heap allocations through a control tick: Eigen's runtime check plus a counting
   # operator new and a --wrap'ed malloc family (only this executable's own calls are wrapped,

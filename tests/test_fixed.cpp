@@ -7,6 +7,7 @@
 #include <random>
 
 #include "wam/core/fixed.h"
+#include "wam/core/fixed_eigen.h"  // NumTraits: the Eigen cast test
 
 namespace {
 
@@ -69,6 +70,19 @@ TEST(Fixed, ConversionsRoundToNearestTiesAwayFromZero) {
   for (double v : {0.0, 1e-5, -1e-5, 0.123456789, -3.75, 32767.99998, -32768.0}) {
     EXPECT_LE(std::fabs(Q::from_double(v).to_double() - v), 0.5 / 65536 + 1e-12) << v;
   }
+}
+
+TEST(Fixed, StaticCastAndEigenCastRoundLikeFromDouble) {
+  using Q = Fixed<16>;
+  // Through the double constructor, not the int one: 2.75 must not truncate to 2.
+  EXPECT_EQ(static_cast<Q>(2.75).raw(), Q::from_double(2.75).raw());
+  EXPECT_EQ(static_cast<Q>(-0.3f).raw(), Q::from_double(static_cast<double>(-0.3f)).raw());
+  EXPECT_DOUBLE_EQ(static_cast<double>(Q::from_raw(98304)), 1.5);
+  Eigen::Vector3d v(0.1, -2.6, 100.0);
+  const Eigen::Matrix<Q, 3, 1> x = v.cast<Q>();
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(x(i).raw(), Q::from_double(v(i)).raw());
+  const Eigen::Vector3d back = x.cast<double>();
+  EXPECT_LE((back - v).cwiseAbs().maxCoeff(), 0.5 / 65536);
 }
 
 TEST(Fixed, SaturatesAtBothEndsAndCountsIt) {
@@ -247,74 +261,4 @@ TEST(FixedCore, KinematicsAndDynamicsCompileUnchangedAndTrackDouble) {
 
 }  // namespace
 
-// ---- the whole hybrid tick in Fixed<22> ----------------------------------------------------------
-#include <algorithm>
-#include <vector>
-
-#include "wam/core/hybrid_controller.h"
-
-namespace {
-
-TEST(FixedCore, TheHybridTickCompilesUnchangedAndTracksDouble) {
-  using X = Fixed<22>;
-  wam::HybridController<X> cx(wam::make_wam4_model<X>());
-  wam::HybridController<double> cd(wam::make_wam4_model<double>());
-  ASSERT_EQ(cx.set_plane_contact(wam::Vec3<X>(X(0), X(0), X(1)), wam::Vec3<X>(X(0), X(0), X::from_double(-0.28))),
-            wam::Status::kOk);
-  cd.set_plane_contact(wam::Vec3<double>(0, 0, 1), wam::Vec3<double>(0, 0, -0.28));
-  const auto& m = cd.model();
-  std::mt19937 rng(3);
-  auto u = [&](double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); };
-  auto c = [](double v) { return X::from_double(v); };
-  std::vector<double> errs;
-  int mismatches = 0;
-  FixedStatus::reset();
-  for (int k = 0; k < 2000; ++k) {
-    wam::TickInput<double> in;
-    for (int i = 0; i < 4; ++i) {
-      in.q(i) = u(m.q_min(i) + 0.1, m.q_max(i) - 0.1);
-      in.dq(i) = u(-1, 1);
-      in.qd(i) = in.q(i) + u(-0.01, 0.01);
-      in.dqd(i) = in.dq(i) + u(-0.05, 0.05);
-      in.ddqd(i) = u(-2, 2);
-    }
-    in.wrench_measured.setZero();
-    in.wrench_desired.setZero();
-    in.wrench_measured(2) = u(2, 18);
-    in.wrench_desired(2) = in.wrench_measured(2) + u(-1, 1);
-    wam::TickInput<X> ix;
-    for (int i = 0; i < 4; ++i) {
-      ix.q(i) = c(in.q(i));
-      ix.dq(i) = c(in.dq(i));
-      ix.qd(i) = c(in.qd(i));
-      ix.dqd(i) = c(in.dqd(i));
-      ix.ddqd(i) = c(in.ddqd(i));
-    }
-    for (int i = 0; i < 6; ++i) {
-      ix.wrench_measured(i) = c(in.wrench_measured(i));
-      ix.wrench_desired(i) = c(in.wrench_desired(i));
-    }
-    cd.reset_integral();  // independent states, as the golden vectors are
-    cx.reset_integral();
-    const auto od = cd.tick(in);
-    const auto ox = cx.tick(ix);
-    if (od.status != wam::Status::kOk) continue;
-    if (ox.status != od.status) {
-      ++mismatches;
-      continue;
-    }
-    double e = 0;
-    for (int i = 0; i < 4; ++i) e = std::max(e, std::fabs(ox.tau(i).to_double() - od.tau(i)));
-    errs.push_back(e);
-  }
-  ASSERT_GT(errs.size(), 1000u);
-  std::sort(errs.begin(), errs.end());
-  const double p99 = errs[errs.size() * 99 / 100];
-  std::printf("[ max err ] Q22 tick against double, %zu kOk ticks: |dtau| p50 %.3g, p99 %.3g, max %.3g N m; "
-              "%d status mismatches; %u saturations (not yet located: the range study)\n",
-              errs.size(), errs[errs.size() / 2], p99, errs.back(), mismatches, FixedStatus::saturations);
-  EXPECT_EQ(mismatches, 0);
-  EXPECT_LT(p99, 2 * 0.0067);  // issue 6: at most 2 puck torque units (the finest, joint 4's)
-}
-
-}  // namespace
+// The whole hybrid tick in Fixed<22>: its ranges and accuracy are tests/test_fixed_core.cpp's.

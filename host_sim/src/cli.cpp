@@ -151,6 +151,7 @@ Run:
   --plant-rate HZ       plant integration rate, an integer multiple >= 10x the control rate
                         (default 10000)
   --float               run the control core in float, as on the Cortex-M4F
+  --fixed               run the control core in fixed point (Q9.22), as on the Cortex-M3/M0+
   --gain-scale X        multiply the chosen controller's feedback gains (default 1)
   --seed N              seed of every random source (default 1)
 
@@ -232,6 +233,7 @@ bool parse_cli(const std::vector<std::string>& args, CliOptions* o, std::string*
     // Flags without a value.
     if (a == "--compare") { o->compare = true; continue; }
     if (a == "--float") { c.use_float = true; continue; }
+    if (a == "--fixed") { c.use_fixed = true; continue; }
     if (a == "--no-quantise") { c.sensors.quantise_encoders = false; c.sensors.quantise_ft = false; continue; }
     if (a == "--no-log") { o->write_log = false; continue; }
     if (a == "--progress") { o->progress = 1; continue; }
@@ -341,6 +343,7 @@ bool parse_cli(const std::vector<std::string>& args, CliOptions* o, std::string*
   }
   if (duration > 0.0) c.task.duration_s = duration;  // whichever order --task and --duration came in
   if (o->can_iface.empty() && !can_only.empty()) return bad("option '" + can_only + "' needs --can IFACE");
+  if (c.use_float && c.use_fixed) return bad("--float and --fixed exclude each other (one scalar for the core)");
   if (!o->can_iface.empty() && o->compare) return bad("--compare runs controllers in-process; it does not go with --can");
   const std::string invalid = validate(c);
   if (!invalid.empty()) return bad(invalid);

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "wam/core/contact.h"
+#include "wam/core/fixed_eigen.h"
 #include "wam/core/hybrid_controller.h"
 #include "wam/core/model_terms.h"
 #include "wam/core/pseudo_inverse.h"
@@ -230,6 +231,7 @@ std::unique_ptr<Controller> make_controller(const ControllerSetup& s, std::strin
     case ControllerKind::kHybrid:
     case ControllerKind::kFisher:
     case ControllerKind::kOpenLoop: {
+      if (s.use_fixed) return make_core<FixedCore>(s, error);
       return s.use_float ? make_core<float>(s, error) : make_core<double>(s, error);
     }
     case ControllerKind::kRaibertCraig: return std::make_unique<RaibertCraigController>(s);

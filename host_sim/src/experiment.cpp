@@ -226,6 +226,7 @@ bool run_simulation(const SimConfig& c, const SimHooks& hooks, SimMetrics* metri
   cs.plane_normal = n;
   cs.plane_point = plane_point;
   cs.use_float = c.use_float;
+  cs.use_fixed = c.use_fixed;
   cs.gain_scale = c.gain_scale;
   std::string cerr;
   std::unique_ptr<Controller> ctl = make_controller(cs, &cerr);
@@ -323,7 +324,7 @@ bool run_simulation(const SimConfig& c, const SimHooks& hooks, SimMetrics* metri
 void write_summary_json(std::ostream& os, const SimConfig& c, const SimMetrics& m, const std::string& extra_members) {
   os << "{\n";
   os << "  \"controller\": " << json_string(controller_name(c.controller)) << ",\n";
-  os << "  \"scalar\": " << json_string(c.use_float ? "float" : "double") << ",\n";
+  os << "  \"scalar\": " << json_string(c.use_fixed ? "fixed-q22" : (c.use_float ? "float" : "double")) << ",\n";
   os << "  \"scenario\": " << json_string(c.scenario) << ",\n";
   os << "  \"seed\": " << c.seed << ",\n";
   os << "  \"duration_s\": " << num(c.task.duration_s) << ",\n";

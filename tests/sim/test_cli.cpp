@@ -74,6 +74,17 @@ TEST(Cli, EveryOptionLands) {
   EXPECT_TRUE(o.compare);
 }
 
+TEST(Cli, FixedSelectsTheFixedPointCoreAndExcludesFloat) {
+  CliOptions o;
+  std::string e;
+  ASSERT_TRUE(parse({"--fixed"}, &o, &e)) << e;
+  EXPECT_TRUE(o.sim.use_fixed);
+  EXPECT_FALSE(o.sim.use_float);
+  CliOptions both;
+  EXPECT_FALSE(parse({"--float", "--fixed"}, &both, &e));
+  EXPECT_NE(e.find("exclude each other"), std::string::npos) << e;
+}
+
 TEST(Cli, ScenarioAppliesFirstAndFlagsOverride) {
   CliOptions o;
   std::string e;

@@ -181,6 +181,25 @@ TEST(DefaultTask, FloatCoreMatchesDouble) {
   EXPECT_NEAR(f.force_rms_error_n, d.force_rms_error_n, 0.1 * d.force_rms_error_n + 0.01);
 }
 
+// Issue 6: the simulator driven by the fixed-point core (Q9.22) stays stable and meets the
+// default task's bounds (DefaultTask.HybridMeetsTheBounds) within 10 % of the float core.
+TEST(DefaultTask, FixedPointCoreWithinTenPercentOfFloat) {
+  SimConfig c;
+  c.use_float = true;
+  const SimMetrics f = run(c);
+  c.use_float = false;
+  c.use_fixed = true;
+  const SimMetrics x = run(c);
+  print("paper task, hybrid in fixed point (Q9.22):", x);
+  EXPECT_EQ(x.ticks_fault, 0);
+  EXPECT_DOUBLE_EQ(x.contact_fraction, 1.0);
+  EXPECT_LT(x.max_off_plane_m, 1e-9);
+  for (int i = 0; i < 4; ++i)
+    EXPECT_NEAR(x.joint_rms_error_rad(i), f.joint_rms_error_rad(i), 0.1 * f.joint_rms_error_rad(i)) << "joint " << i;
+  EXPECT_NEAR(x.force_rms_error_n, f.force_rms_error_n, 0.1 * f.force_rms_error_n);
+  EXPECT_NEAR(x.force_max_error_n, f.force_max_error_n, 0.1 * f.force_max_error_n);
+}
+
 TEST(Contact, LiftsOffWhenTheCommandAsksToPull) {
   SimConfig c = ideal();
   c.task.duration_s = 0.3;

@@ -8,8 +8,9 @@
 // FixedStatus, so the core can report it; nothing is undefined behaviour.
 //
 // Conversions are explicit: from_double (rounded, saturated; NaN → 0 and counted),
-// from_raw, to_double. Everything is constexpr and noexcept; the counter is only touched outside
-// constant evaluation.
+// from_raw, to_double, and the explicit constructor from double and conversion to double that
+// static_cast and Eigen's cast<>() use. Everything is constexpr and noexcept; the counter is only
+// touched outside constant evaluation.
 #pragma once
 
 #include <cstdint>
@@ -41,6 +42,10 @@ class Fixed {
   constexpr Fixed() noexcept = default;
   // An integer, exactly (saturated): what the core's S(0), S(1) literals need.
   explicit constexpr Fixed(int v) noexcept : raw_(from_int(v).raw_) {}
+  // A double (or float), rounded and saturated as from_double: what static_cast and Eigen's
+  // cast<Fixed<F>>() call. Without it they would go through the int constructor and truncate.
+  explicit constexpr Fixed(double v) noexcept : raw_(from_double(v).raw_) {}
+  explicit constexpr operator double() const noexcept { return to_double(); }
 
   static constexpr Fixed from_raw(Raw r) noexcept {
     Fixed x;

@@ -10,6 +10,11 @@
 
 namespace wam {
 
+// The fixed-point core's scalar: Q9.22, range ±512, resolution 2.4e-7. The range study
+// (tests/test_fixed_core.cpp, firmware/FIXED_POINT.md) shows every quantity of the tick within
+// it over the WAM's joint limits and velocity box.
+using FixedCore = Fixed<22>;
+
 template <int F>
 constexpr Fixed<F> abs(Fixed<F> x) noexcept {
   return x.raw() < 0 ? -x : x;  // −lowest() saturates to max(): counted
@@ -46,6 +51,9 @@ struct ScalarMath<Fixed<F>> {
   static constexpr S sqrt(S x) noexcept { return wam::sqrt(x); }
   static constexpr S abs(S x) noexcept { return wam::abs(x); }
   static constexpr bool isfinite(S) noexcept { return true; }
+  static std::uint32_t range_events() noexcept {
+    return FixedStatus::saturations + FixedStatus::divisions_by_zero;
+  }
 };
 
 }  // namespace wam

@@ -16,8 +16,11 @@
 // (status.h). On any fault the torque is the safe torque
 //     τ_safe = sat( g(q) − D q̇ )         (gravity compensation plus joint damping)
 // evaluated with whatever of q, q̇ is finite (g omitted if q is not, the damping if q̇ is not),
-// and the force integral is neither advanced nor reset. Anti-windup: the integral is clamped per
-// joint so that |(Ki ∫)_i| ≤ integral_limit_i, and not advanced on a tick whose torque saturates.
+// and the force integral is neither advanced nor reset. A fixed-point scalar (fixed.h) saturates
+// instead of overflowing to Inf: a tick during which the law saturated anything (a range event,
+// ScalarMath<S>::range_events) is a kNumericalFault too, as a non-finite torque is in float.
+// Anti-windup: the integral is clamped per joint so that |(Ki ∫)_i| ≤ integral_limit_i, and not
+// advanced on a tick whose torque saturates.
 #pragma once
 
 #include "wam/core/contact.h"
@@ -141,6 +144,7 @@ class HybridController {
 
   TickOutput<S> tick(const TickInput<S>& in) {
     TickOutput<S> out;
+    const std::uint32_t range_events = ScalarMath<S>::range_events();
     Status faults = config_status_ | contact_status_;
     if (!all_finite(in.q) || !all_finite(in.dq) || !all_finite(in.qd) || !all_finite(in.dqd) ||
         !all_finite(in.ddqd) || !all_finite(in.wrench_measured) || !all_finite(in.wrench_desired))
@@ -190,7 +194,8 @@ class HybridController {
         else force_integral_ = z;
       }
     }
-    if (!all_finite(tau)) return safe(in, Status::kNumericalFault, out);  // defence in depth
+    if (!all_finite(tau) || ScalarMath<S>::range_events() != range_events)
+      return safe(in, Status::kNumericalFault, out);  // defence in depth
     out.tau = saturate(tau, out.status);
     return out;
   }
@@ -220,6 +225,12 @@ class HybridController {
     ok = ok && (c.kp.array() > S(0)).all() && (c.kv.array() > S(0)).all() && (c.ki.array() >= S(0)).all();
     ok = ok && (c.torque_limit_nm.array() > S(0)).all() && (c.integral_limit_nm.array() >= S(0)).all();
     ok = ok && (c.safe_damping_nms.array() >= S(0)).all() && c.period_s > S(0);
+    // A value at the scalar's largest is one that saturated on its way in (fixed point: a gain
+    // beyond the Q format's range, e.g. Kp > 512 in Q9.22); in float it is no sane setting.
+    const S big = Eigen::NumTraits<S>::highest();
+    ok = ok && (c.kp.array() < big).all() && (c.kv.array() < big).all() && (c.ki.array() < big).all() &&
+         (c.torque_limit_nm.array() < big).all() && (c.integral_limit_nm.array() < big).all() &&
+         (c.safe_damping_nms.array() < big).all() && c.period_s < big;
     ok = ok && c.pinv.threshold_sq > S(0) && c.pinv.max_damping_sq > S(0) && c.pinv.singular_sq >= S(0) &&
          c.pinv.singular_sq < c.pinv.threshold_sq;
     return ok ? Status::kOk : Status::kBadConfig;

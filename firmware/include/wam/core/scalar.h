@@ -11,6 +11,7 @@
 #pragma once
 
 #include <cmath>
+#include <cstdint>
 #include <type_traits>
 
 #include <Eigen/Core>
@@ -69,6 +70,9 @@ struct ScalarMath {
   static S sqrt(S x) noexcept { return std::sqrt(x); }
   static S abs(S x) noexcept { return std::fabs(x); }
   static bool isfinite(S x) noexcept { return std::isfinite(x); }
+  // Range events so far (a fixed-point scalar's saturations and divisions by zero: fixed.h); a
+  // floating-point scalar has none, its overflow shows as Inf or NaN, which isfinite catches.
+  static std::uint32_t range_events() noexcept { return 0u; }
 };
 
 // Short forms used throughout the core.

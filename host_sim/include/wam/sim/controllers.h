@@ -1,7 +1,8 @@
 // The controllers the simulator runs on the same plant, with the same seed (§8–9 of the spec):
 //
 //   hybrid         the paper's law, Eq. 37 with the projectors of Eqs. 44 and 46 (the firmware's
-//                  HybridController, in double or, with use_float, in float as on the M4F)
+//                  HybridController, in double, in float as on the M4F (use_float) or
+//                  in fixed point as on the M3 (use_fixed))
 //   fisher         the same with Fisher & Mujtaba's motion projector, Eq. 48
 //   open-loop      Eq. 32: τ = H q̈d + C + Jᵀ f̂cd
 //   raibert-craig  Fig. 1 scheme 1: selection matrices in operational space, errors mapped to the
@@ -37,6 +38,7 @@ struct ControllerSetup {
   Vec3d plane_normal = Vec3d::UnitZ();
   Vec3d plane_point = Vec3d::Zero();
   bool use_float = false;   // hybrid/fisher/open-loop: run the core in float, as on the M4F
+  bool use_fixed = false;   // ... or in fixed point (wam::FixedCore, Q9.22), as on the M3/M0+
   double gain_scale = 1.0;  // scales every feedback gain (Kp, Kv, Ki) of the chosen law
 };
 

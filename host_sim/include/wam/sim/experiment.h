@@ -28,7 +28,8 @@ namespace wam::sim {
 struct SimConfig {
   std::string scenario = "paper";
   ControllerKind controller = ControllerKind::kHybrid;
-  bool use_float = false;
+  bool use_float = false;  // --float
+  bool use_fixed = false;  // --fixed
   double gain_scale = 1.0;
   TaskSpec task = TaskSpec::paper_default();
   double control_rate_hz = 1000.0;
