@@ -141,6 +141,10 @@ if(WAM_MCU_CORE STREQUAL "cortex-m3")
   if(WAM_GOLDEN_HEADER)
     # Software float: about 23 times the M4F's instructions, reported, not budgeted.
     wam_m3_selftest(selftest_m3)
+    # The fixed-point core (wam::FixedCore, Q9.22; firmware/FIXED_POINT.md). Measured: 40,065
+    # mean, 43,320 max per tick, 3.3x fewer than software float. Issue 6's goal is 25,000 (5x);
+    # until the core gets there this budget guards against regressions only.
+    wam_m3_selftest(selftest_m3_fixed FIXED 22 BUDGET 50000)
   else()
     message(STATUS "WAM_GOLDEN_HEADER not set: the Cortex-M3 self-test image is not built")
   endif()

@@ -14,10 +14,11 @@ namespace {
 using wam::Fixed;
 using wam::FixedStatus;
 
-// The exact result in raw units, rounded to nearest with ties away from zero, then clamped.
+// The exact result in raw units, rounded to nearest with ties away from zero (or, ties_up, toward
+// +∞: the multiplication's), then clamped.
 template <int F>
-std::int64_t clamp_raw(long double v, bool* saturated) {
-  const long double r = v >= 0 ? std::floor(v + 0.5L) : -std::floor(-v + 0.5L);
+std::int64_t clamp_raw(long double v, bool* saturated, bool ties_up = false) {
+  const long double r = ties_up ? std::floor(v + 0.5L) : (v >= 0 ? std::floor(v + 0.5L) : -std::floor(-v + 0.5L));
   *saturated = r > INT32_MAX || r < INT32_MIN;
   if (r > INT32_MAX) return INT32_MAX;
   if (r < INT32_MIN) return INT32_MIN;
@@ -43,7 +44,7 @@ void check_random_arithmetic(std::uint32_t seed) {
     ASSERT_EQ((a - b).raw(), clamp_raw<F>(static_cast<long double>(ra) - rb, &sat)) << ra << " - " << rb;
     EXPECT_EQ(FixedStatus::saturations, sat ? 1u : 0u);
     FixedStatus::reset();
-    ASSERT_EQ((a * b).raw(), clamp_raw<F>(static_cast<long double>(ra) * rb / one, &sat)) << ra << " * " << rb;
+    ASSERT_EQ((a * b).raw(), clamp_raw<F>(static_cast<long double>(ra) * rb / one, &sat, true)) << ra << " * " << rb;
     EXPECT_EQ(FixedStatus::saturations, sat ? 1u : 0u);
     if (rb != 0) {
       FixedStatus::reset();
@@ -66,6 +67,11 @@ TEST(Fixed, ConversionsRoundToNearestTiesAwayFromZero) {
   EXPECT_EQ(X::from_double(-2.53125).raw(), -41);
   EXPECT_DOUBLE_EQ(X::from_raw(41).to_double(), 2.5625);
   EXPECT_EQ(X::from_int(-3).raw(), -48);
+  // The product's ties go toward +∞ (add half a unit, arithmetic shift): ±1/32 → +1/16, 0.
+  EXPECT_EQ((X::from_raw(1) * X::from_double(0.5)).raw(), 1);
+  EXPECT_EQ((X::from_raw(-1) * X::from_double(0.5)).raw(), 0);
+  EXPECT_EQ((X::from_raw(3) * X::from_double(0.5)).raw(), 2);    // 1.5 → 2
+  EXPECT_EQ((X::from_raw(-3) * X::from_double(0.5)).raw(), -1);  // −1.5 → −1
   using Q = Fixed<16>;
   for (double v : {0.0, 1e-5, -1e-5, 0.123456789, -3.75, 32767.99998, -32768.0}) {
     EXPECT_LE(std::fabs(Q::from_double(v).to_double() - v), 0.5 / 65536 + 1e-12) << v;

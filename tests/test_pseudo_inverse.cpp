@@ -47,6 +47,32 @@ TEST(PseudoInverse, MatchesSvdAwayFromSingularities) {
   EXPECT_GT(checked, 400);
 }
 
+// The factored form (the fixed-point core's: J† = L⁻ᵀ(L⁻¹Jᵀ), s from ‖L⁻¹‖_F) and the explicit
+// inverse (the floating-point one) are the same function: in double they agree to rounding, in
+// every regime (undamped, damped, singular) and in their flags.
+TEST(PseudoInverse, FactoredAndExplicitFormsAgree) {
+  const auto m = make_wam4_model<double>();
+  const PinvConfig<double> cfg;
+  StateSampler s(45);
+  int damped = 0;
+  for (int k = 0; k < 600; ++k) {
+    Vec<double, 4> q = s.config(m);
+    if (k % 3 == 0) q(1) = (k % 2 ? 1.0 : -1.0) * 0.05 * (k % 17) / 17.0;  // into the damped band, and q2 = 0
+    const auto J = jacobian(forward_kinematics(m, q));
+    const auto e = damped_pinv_as<double, 4, PinvForm::kExplicitInverse>(J, cfg);
+    const auto f = damped_pinv_as<double, 4, PinvForm::kFactored>(J, cfg);
+    ASSERT_EQ(e.damped, f.damped) << k;
+    ASSERT_EQ(e.singular, f.singular) << k;
+    damped += e.damped ? 1 : 0;
+    EXPECT_NEAR(f.min_eig_bound, e.min_eig_bound, 1e-12 * (1.0 + e.min_eig_bound)) << k;
+    EXPECT_NEAR(f.damping_sq, e.damping_sq, 1e-12) << k;
+    if (!e.singular) {
+      EXPECT_LT((f.pinv - e.pinv).norm(), 1e-10 * (1.0 + e.pinv.norm())) << k;
+    }
+  }
+  EXPECT_GT(damped, 50);
+}
+
 // s = 1/tr((JᵀJ)⁻¹) bounds λ_min from below, within a factor Q = 4.
 TEST(PseudoInverse, SingularityMeasureBoundsSmallestEigenvalue) {
   const auto m = make_wam4_model<double>();

@@ -49,7 +49,7 @@ Mat<S, N, N> mass_matrix(const RobotModel<S, N>& m, const ForwardKinematics<S, N
     // Add link i to the composite (parallel-axis theorem about the new composite COM).
     const S mi = m.link[ui].mass;
     const S Mn = M + mi;
-    const Vec3<S> cn = Mn > S(0) ? Vec3<S>((M * c + mi * w.com[ui]) / Mn) : c;
+    const Vec3<S> cn = Mn > S(0) ? Vec3<S>((M * c + mi * w.com[ui]) * (S(1) / Mn)) : c;  // one division
     const Vec3<S> d1 = c - cn, d2 = w.com[ui] - cn;
     Ic += w.inertia[ui] + M * (d1.squaredNorm() * Mat3<S>::Identity() - d1 * d1.transpose()) +
           mi * (d2.squaredNorm() * Mat3<S>::Identity() - d2 * d2.transpose());

@@ -2,8 +2,9 @@
 // core (issue 6).
 //
 // Fixed<F> is a signed 32-bit value with F fraction bits: v = raw / 2^F, range
-// [−2^(31−F), 2^(31−F) − 2^−F], resolution 2^−F. Arithmetic widens to 64 bits, rounds to nearest
-// (ties away from zero) and saturates to the range instead of wrapping. Every saturation, and
+// [−2^(31−F), 2^(31−F) − 2^−F], resolution 2^−F. Arithmetic is exact or rounds to nearest (×:
+// ties toward +∞; ÷ and conversions: ties away from zero) and saturates to the range instead of
+// wrapping. Every saturation, and
 // every division by zero (which saturates to ± the largest value, or 0 for 0/0), is counted in
 // FixedStatus, so the core can report it; nothing is undefined behaviour.
 //
@@ -15,6 +16,9 @@
 
 #include <cstdint>
 #include <limits>
+
+// The operators' hot paths, inlined at every use (see Fixed's arithmetic).
+#define WAM_FIXED_INLINE __attribute__((always_inline)) inline
 
 namespace wam {
 
@@ -73,18 +77,39 @@ class Fixed {
   constexpr double to_double() const noexcept { return static_cast<double>(raw_) / static_cast<double>(Wide{1} << F); }
 
   // ---- arithmetic: saturating, rounded ----
-  friend constexpr Fixed operator+(Fixed a, Fixed b) noexcept { return from_wide(Wide{a.raw_} + b.raw_); }
-  friend constexpr Fixed operator-(Fixed a, Fixed b) noexcept { return from_wide(Wide{a.raw_} - b.raw_); }
-  friend constexpr Fixed operator-(Fixed a) noexcept { return from_wide(-Wide{a.raw_}); }
-  friend constexpr Fixed operator*(Fixed a, Fixed b) noexcept {
-    return from_wide(round_shift(Wide{a.raw_} * b.raw_, F));  // |product| < 2^62: exact in 64 bits
+  // The hot paths are a few instructions each and always inlined (GCC otherwise calls the
+  // multiplication out of line, which doubled the Cortex-M3 tick); the saturating paths are
+  // out of line and cold. + and − test the 32-bit overflow flag; × forms the 64-bit product
+  // (SMULL), rounds by adding half a unit and shifting (nearest, ties toward +∞: the one
+  // rounding an arithmetic shift gives without a branch on the sign), and saturates when the
+  // result does not fit 32 bits.
+  friend WAM_FIXED_INLINE constexpr Fixed operator+(Fixed a, Fixed b) noexcept {
+    Raw r = 0;
+    if (__builtin_add_overflow(a.raw_, b.raw_, &r)) return overflow(b.raw_ > 0);
+    return from_raw(r);
+  }
+  friend WAM_FIXED_INLINE constexpr Fixed operator-(Fixed a, Fixed b) noexcept {
+    Raw r = 0;
+    if (__builtin_sub_overflow(a.raw_, b.raw_, &r)) return overflow(b.raw_ < 0);
+    return from_raw(r);
+  }
+  friend WAM_FIXED_INLINE constexpr Fixed operator-(Fixed a) noexcept {
+    if (a.raw_ == kRawMin) return overflow(true);
+    return from_raw(-a.raw_);
+  }
+  friend WAM_FIXED_INLINE constexpr Fixed operator*(Fixed a, Fixed b) noexcept {
+    // |product| < 2^62 and + 2^(F−1) cannot overflow 64 bits; >> of a negative value is an
+    // arithmetic shift (C++20 defines it; GCC always has).
+    const Wide q = (Wide{a.raw_} * b.raw_ + (Wide{1} << (F - 1))) >> F;
+    if (q != static_cast<Raw>(q)) return overflow(q > 0);
+    return from_raw(static_cast<Raw>(q));
   }
   friend constexpr Fixed operator/(Fixed a, Fixed b) noexcept {
     if (b.raw_ == 0) {
       note_division_by_zero();
       return a.raw_ > 0 ? max() : (a.raw_ < 0 ? lowest() : from_raw(0));
     }
-    // (a · 2^F) / b, rounded to nearest: |a · 2^F| < 2^61, exact in 64 bits.
+    // (a · 2^F) / b, rounded to nearest, ties away from zero: |a · 2^F| < 2^61, exact in 64 bits.
     const Wide n = Wide{a.raw_} * (Wide{1} << F);
     const Wide d = b.raw_;
     const Wide q = n / d, rem = n % d;
@@ -127,6 +152,12 @@ class Fixed {
   }
   static constexpr void note_division_by_zero() noexcept {
     if (!__builtin_is_constant_evaluated()) ++FixedStatus::divisions_by_zero;
+  }
+  // The saturated result of an operation that overflowed upward (up) or downward, counted.
+  // Cold and out of line (at run time), so that the operators' hot paths stay short.
+  [[gnu::cold, gnu::noinline]] static constexpr Fixed overflow(bool up) noexcept {
+    note_saturation();
+    return up ? max() : lowest();
   }
   static constexpr Fixed saturate_hi(bool count) noexcept {
     if (count) note_saturation();

@@ -55,17 +55,21 @@ inline constexpr std::int32_t kInvGainQ30 = 652032874;    // ∏ 1/√(1 + 2^−
 }  // namespace detail
 
 // sin and cos of x (radians) in Fixed<F>.
+//
+// The reduction and the rotations run on 32-bit integers (64 bits only for the one product that
+// finds k), which the Cortex-M3 does in single instructions: k = round(x/π) from x·(1/π) in
+// Q30, then z = x − kπ in Q29 from a 64-bit difference that fits 32 bits (|z| ≤ π/2 plus a
+// unit; CORDIC converges for |z| ≤ 1.743). x and y are Q30 (|x|, |y| ≤ 1.0 + 2^−29).
 template <int F>
 constexpr void sincos(Fixed<F> x, Fixed<F>& s, Fixed<F>& c) noexcept {
-  // The angle in Q29, reduced by the nearest multiple k of π: cos and sin change sign for odd k.
+  constexpr std::int64_t kInvPiQ30 = 341782638;  // 2^30 / π
+  const std::int64_t k = (static_cast<std::int64_t>(x.raw()) * kInvPiQ30 + (std::int64_t{1} << (F + 29))) >> (F + 30);
   const std::int64_t a = F <= 29 ? static_cast<std::int64_t>(x.raw()) * (std::int64_t{1} << (29 - F))
                                  : static_cast<std::int64_t>(x.raw()) >> (F - 29);
-  const std::int64_t half = detail::kPiQ29 / 2;
-  const std::int64_t k = a >= 0 ? (a + half) / detail::kPiQ29 : -((-a + half) / detail::kPiQ29);
-  std::int64_t z = a - k * detail::kPiQ29;  // |z| ≤ π/2 (+1 unit)
-  std::int64_t xc = detail::kInvGainQ30, yc = 0;
+  std::int32_t z = static_cast<std::int32_t>(a - k * detail::kPiQ29);
+  std::int32_t xc = detail::kInvGainQ30, yc = 0;
   for (int i = 0; i < 30; ++i) {
-    const std::int64_t dx = yc >> i, dy = xc >> i;
+    const std::int32_t dx = yc >> i, dy = xc >> i;
     if (z >= 0) {
       xc -= dx;
       yc += dy;

@@ -13,6 +13,8 @@
 // The WAM defaults were chosen from a sweep over the joint limits: see PinvConfig.
 #pragma once
 
+#include <type_traits>
+
 #include "wam/core/scalar.h"
 #include "wam/core/types.h"
 
@@ -44,13 +46,20 @@ struct PinvResult {
 // The inverse Cholesky factor of a small SPD matrix: A = L Lᵀ, returns L⁻¹ (lower triangular),
 // written out for fixed Q so that it stays on the stack, unblocked, and uses only the scalar's
 // customisation points (Eigen's solve() with a matrix right-hand side goes through its blocked
-// triangular solver, which measured slower than this whole pseudo-inverse). One reciprocal per
-// column, no other division. Returns false, leaving Li undefined, when a pivot is not positive
-// (A not numerically positive definite); min_pivot is the smallest pivot met.
-template <typename S, int Q>
-bool inverse_cholesky_factor(const Mat<S, Q, Q>& A, Mat<S, Q, Q>& Li, S& min_pivot) {
+// triangular solver, which measured slower than this whole pseudo-inverse). Returns false,
+// leaving Li undefined, when a pivot is not positive (A not numerically positive definite);
+// min_pivot is the smallest pivot met.
+//
+// kDivide: divide by each diagonal entry (16 divisions for Q = 4), or multiply by one reciprocal
+// per column (4). A float division is one instruction on the Cortex-M4F (dividing measured 7
+// instructions per pseudo-inverse fewer there); a fixed-point division is a 64-bit integer
+// division, which the reciprocals keep to 4. Always inlined: called out of line (GCC 12 -O3
+// declines to inline it), the factor goes through memory, 110 instructions more on the M4F.
+template <typename S, int Q, bool kDivide = false>
+__attribute__((always_inline)) inline bool inverse_cholesky_factor(const Mat<S, Q, Q>& A, Mat<S, Q, Q>& Li,
+                                                                   S& min_pivot) {
   Mat<S, Q, Q> L = Mat<S, Q, Q>::Zero();
-  Li.setZero();
+  Vec<S, Q> inv;  // 1 / L(j, j) (kDivide: unused until the second loop)
   min_pivot = A(0, 0);
   for (int j = 0; j < Q; ++j) {
     S d = A(j, j);
@@ -58,76 +67,98 @@ bool inverse_cholesky_factor(const Mat<S, Q, Q>& A, Mat<S, Q, Q>& Li, S& min_piv
     if (d < min_pivot) min_pivot = d;
     if (!(d > S(0))) return false;
     const S ljj = sqrt_<S>(d);
-    const S inv = S(1) / ljj;
     L(j, j) = ljj;
-    Li(j, j) = inv;
+    if constexpr (!kDivide) inv(j) = S(1) / ljj;
     for (int i = j + 1; i < Q; ++i) {
       S v = A(i, j);
       for (int k = 0; k < j; ++k) v -= L(i, k) * L(j, k);
-      L(i, j) = v * inv;
+      if constexpr (kDivide) L(i, j) = v / ljj;
+      else L(i, j) = v * inv(j);
     }
   }
+  Li.setZero();
   for (int j = 0; j < Q; ++j) {
+    if constexpr (kDivide) Li(j, j) = S(1) / L(j, j);
+    else Li(j, j) = inv(j);
     for (int i = j + 1; i < Q; ++i) {
       S v(0);
       for (int k = j; k < i; ++k) v -= L(i, k) * Li(k, j);
-      Li(i, j) = v * Li(i, i);
+      if constexpr (kDivide) Li(i, j) = v / L(i, i);
+      else Li(i, j) = v * inv(i);
     }
   }
   return true;
 }
 
-// J† = (Jᵀ J + λ² I)⁻¹ Jᵀ = L⁻ᵀ (L⁻¹ Jᵀ), and tr((JᵀJ)⁻¹) = ‖L⁻¹‖²_F.
-//
-// Restated for fixed point (issue 6), the same for every scalar: the explicit inverse
-// (JᵀJ)⁻¹ = L⁻ᵀL⁻¹ is never formed. Its entries reach 1/s, 1,000 at the damping threshold and
-// 10⁵ near the singular one, beyond the ±512 of Q22; L⁻¹ stays within 1/√λ_min (≤ 32 whenever
-// the law runs, ≤ 316 at the singular threshold) and L⁻¹Jᵀ has orthonormal rows (|entry| ≤ 1).
-// The trace is summed as Σ (L⁻¹_ij / 32)² and s = 2⁻¹⁰ / that sum (exact powers of two in
-// float and double): the sum is at most 97 at the singular threshold. If an entry of L⁻¹
-// saturated (fixed point only, λ_min < 3.8e-6), the sum is at least 256 and s at most 3.8e-6,
-// below singular_sq: such a J is still called singular. Both products use L⁻¹'s triangle: 120
-// multiply-adds for Q = 4, against 160 for L⁻ᵀL⁻¹ and then (JᵀJ)⁻¹Jᵀ.
+// A⁻¹ = L⁻ᵀ L⁻¹ of a small SPD matrix (the floating-point form's), dividing; false, leaving Ainv
+// undefined, as inverse_cholesky_factor.
 template <typename S, int Q>
-PinvResult<S, Q> damped_pinv(const Mat<S, 6, Q>& J, const PinvConfig<S>& cfg) {
+bool spd_inverse(const Mat<S, Q, Q>& A, Mat<S, Q, Q>& Ainv, S& min_pivot) {
+  Mat<S, Q, Q> Li;
+  if (!inverse_cholesky_factor<S, Q, true>(A, Li, min_pivot)) return false;
+  Ainv = Li.transpose() * Li;
+  return true;
+}
+
+// The two forms of J† = (Jᵀ J + λ² I)⁻¹ Jᵀ and of s = 1/tr((JᵀJ)⁻¹):
+//
+//   kExplicitInverse  (JᵀJ)⁻¹ = L⁻ᵀL⁻¹ formed, J† = (JᵀJ)⁻¹ Jᵀ, s = 1/trace. The floating-point
+//                     form: 200 instructions per tick fewer on the Cortex-M4F than the other
+//                     (measured: J† 680 against 884), and float's range holds (JᵀJ)⁻¹.
+//   kFactored         restated for fixed point (issue 6): J† = L⁻ᵀ(L⁻¹Jᵀ), the inverse never
+//                     formed. Its entries reach 1/s: 1,000 at the damping threshold and 10⁵ near
+//                     the singular one, beyond the ±512 of Q9.22; L⁻¹ stays within 1/√λ_min
+//                     (≤ 32 whenever the law runs undamped, ≤ 316 at the singular threshold) and
+//                     L⁻¹Jᵀ has orthonormal rows (|entry| ≤ 1). tr = ‖L⁻¹‖²_F is summed as
+//                     Σ (L⁻¹_ij / 32)² and s = 2⁻¹⁰ / that sum: at most 97 at the singular
+//                     threshold. If an entry of L⁻¹ saturates (λ_min < 3.8e-6), the sum is at
+//                     least 256 and s at most 3.8e-6, below singular_sq: J is still singular.
+// damped_pinv picks the factored form for every scalar that is not floating point; tests run
+// both forms in double and hold them to each other.
+enum class PinvForm { kExplicitInverse, kFactored };
+
+template <typename S, int Q, PinvForm kForm>
+PinvResult<S, Q> damped_pinv_as(const Mat<S, 6, Q>& J, const PinvConfig<S>& cfg) {
   static_assert(Q <= 6, "J must be tall or square");
   PinvResult<S, Q> r;
   const Mat<S, Q, Q> A = J.transpose() * J;
-  Mat<S, Q, Q> Li;
+  Mat<S, Q, Q> X;  // (JᵀJ)⁻¹ or L⁻¹, by the form
   S min_pivot;
   // s = 1/tr(A⁻¹). Every Cholesky pivot (a Schur complement) bounds λ_min from above, so a
   // non-positive pivot means s = 0.
-  if (inverse_cholesky_factor<S, Q>(A, Li, min_pivot)) {
-    const S k32 = sc<S>(1.0 / 32.0);
-    S t(0);
-    for (int j = 0; j < Q; ++j)
-      for (int i = j; i < Q; ++i) {
-        const S x = Li(i, j) * k32;
-        t += x * x;
-      }
-    r.min_eig_bound = (isfinite_<S>(t) && t > S(0)) ? sc<S>(1.0 / 1024.0) / t : S(0);
+  constexpr bool kFactored = kForm == PinvForm::kFactored;
+  if (kFactored ? inverse_cholesky_factor<S, Q>(A, X, min_pivot) : spd_inverse<S, Q>(A, X, min_pivot)) {
+    if constexpr (kForm == PinvForm::kFactored) {
+      constexpr S k32 = sc<S>(1.0 / 32.0), k1024 = sc<S>(1.0 / 1024.0);  // at compile time
+      const S t = (X * k32).squaredNorm();  // the zeros above the diagonal add nothing
+      r.min_eig_bound = (isfinite_<S>(t) && t > S(0)) ? k1024 / t : S(0);
+    } else {
+      const S tr = X.trace();
+      r.min_eig_bound = (isfinite_<S>(tr) && tr > S(0)) ? S(1) / tr : S(0);
+    }
   }
   r.singular = r.min_eig_bound < cfg.singular_sq;
   if (r.min_eig_bound < cfg.threshold_sq) {
     r.damped = true;
     r.damping_sq = cfg.max_damping_sq * (S(1) - r.min_eig_bound / cfg.threshold_sq);
     // A + λ²I is positive definite for any λ² > 0 (A is PSD), so this succeeds.
-    inverse_cholesky_factor<S, Q>(A + r.damping_sq * Mat<S, Q, Q>::Identity(), Li, min_pivot);
+    const Mat<S, Q, Q> Ad = A + r.damping_sq * Mat<S, Q, Q>::Identity();
+    if (kFactored) inverse_cholesky_factor<S, Q>(Ad, X, min_pivot);
+    else spd_inverse<S, Q>(Ad, X, min_pivot);
   }
-  Mat<S, Q, 6> B;  // L⁻¹ Jᵀ
-  for (int i = 0; i < Q; ++i)
-    for (int c = 0; c < 6; ++c) {
-      S v(0);
-      for (int k = 0; k <= i; ++k) v += Li(i, k) * J(c, k);
-      B(i, c) = v;
-    }
-  for (int row = 0; row < Q; ++row)
-    for (int c = 0; c < 6; ++c) {
-      S v(0);
-      for (int i = row; i < Q; ++i) v += Li(i, row) * B(i, c);
-      r.pinv(row, c) = v;
-    }
+  if constexpr (kForm == PinvForm::kFactored) {
+    const Mat<S, Q, 6> B = X * J.transpose();  // L⁻¹ Jᵀ
+    r.pinv = X.transpose() * B;
+  } else {
+    r.pinv = X * J.transpose();
+  }
   return r;
+}
+
+template <typename S, int Q>
+PinvResult<S, Q> damped_pinv(const Mat<S, 6, Q>& J, const PinvConfig<S>& cfg) {
+  constexpr PinvForm kForm = std::is_floating_point<S>::value ? PinvForm::kExplicitInverse : PinvForm::kFactored;
+  return damped_pinv_as<S, Q, kForm>(J, cfg);
 }
 
 }  // namespace wam
