@@ -68,7 +68,8 @@ class Fixed {
     if (!(r < 9.2e18) || !(r > -9.2e18)) return r > 0.0 ? saturate_hi(true) : saturate_lo(true);
     return from_wide(static_cast<Wide>(r));
   }
-  static constexpr Fixed from_int(int v) noexcept { return from_wide(static_cast<Wide>(v) << F); }
+  // × 2^F, not << F: a left shift of a negative value is undefined (UBSan aborts on it).
+  static constexpr Fixed from_int(int v) noexcept { return from_wide(static_cast<Wide>(v) * (Wide{1} << F)); }
   static constexpr Fixed max() noexcept { return from_raw(kRawMax); }
   static constexpr Fixed lowest() noexcept { return from_raw(kRawMin); }
   static constexpr Fixed epsilon() noexcept { return from_raw(1); }
