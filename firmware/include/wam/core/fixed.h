@@ -65,7 +65,7 @@ class Fixed {
     const double scaled = v * static_cast<double>(Wide{1} << F);
     // Nearest, ties away from zero: ±0.5 then truncation toward zero (in range: |r| < 2^63).
     const double r = scaled >= 0.0 ? scaled + 0.5 : scaled - 0.5;
-    if (!(r < 9.2e18) || !(r > -9.2e18)) return r > 0.0 ? saturate_hi(true) : saturate_lo(true);
+    if (!(r < 9.2e18) || !(r > -9.2e18)) return overflow(r > 0.0);
     return from_wide(static_cast<Wide>(r));
   }
   // × 2^F, not << F: a left shift of a negative value is undefined (UBSan aborts on it).
@@ -137,8 +137,8 @@ class Fixed {
 
   // A 64-bit value in raw units, saturated to 32 bits (counted when it saturates).
   static constexpr Fixed from_wide(Wide w) noexcept {
-    if (w > kRawMax) return saturate_hi(true);
-    if (w < kRawMin) return saturate_lo(true);
+    if (w > kRawMax) return overflow(true);
+    if (w < kRawMin) return overflow(false);
     return from_raw(static_cast<Raw>(w));
   }
   // w / 2^s rounded to nearest, ties away from zero.
@@ -159,14 +159,6 @@ class Fixed {
   [[gnu::cold, gnu::noinline]] static constexpr Fixed overflow(bool up) noexcept {
     note_saturation();
     return up ? max() : lowest();
-  }
-  static constexpr Fixed saturate_hi(bool count) noexcept {
-    if (count) note_saturation();
-    return max();
-  }
-  static constexpr Fixed saturate_lo(bool count) noexcept {
-    if (count) note_saturation();
-    return lowest();
   }
 
   Raw raw_ = 0;
