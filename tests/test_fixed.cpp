@@ -2,6 +2,7 @@
 // ends, division by zero, the smallest and largest values, and the saturation counters.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <random>
@@ -136,6 +137,93 @@ TEST(Fixed, DivisionByZeroSaturatesAndIsCounted) {
   EXPECT_EQ(Q::from_raw(-1) / Q::from_int(2), Q::from_raw(-1));
 }
 
+// ProductSum against a 128-bit integer sum rounded as × rounds, over random sums of 1 to 8
+// terms with full-range operands and the extremes, both signs: exact, and saturating (once,
+// counted) exactly when the rounded value leaves the range, in the right direction.
+__extension__ using I128 = __int128;
+
+template <int F>
+void check_product_sums(unsigned seed) {
+  using X = Fixed<F>;
+  std::mt19937_64 rng(seed);
+  int saturated = 0;
+  for (int t = 0; t < 100000; ++t) {
+    const int n = 1 + static_cast<int>(rng() % 8);
+    typename X::ProductSum acc;
+    I128 exact = 0;
+    for (int i = 0; i < n; ++i) {
+      auto operand = [&rng]() {
+        switch (rng() % 16) {
+          case 0: return INT32_MIN;
+          case 1: return INT32_MAX;
+          case 2: case 3: case 4: return static_cast<std::int32_t>(rng()) >> (rng() % 31);
+          default: return static_cast<std::int32_t>(rng()) >> (9 + rng() % 12);
+        }
+      };
+      const std::int32_t a = operand(), b = operand();
+      if (rng() & 1) {
+        acc.add(X::from_raw(a), X::from_raw(b));
+        exact += static_cast<I128>(a) * b;
+      } else {
+        acc.sub(X::from_raw(a), X::from_raw(b));
+        exact -= static_cast<I128>(a) * b;
+      }
+    }
+    const I128 q = (exact + (I128{1} << (F - 1))) >> F;  // floor: ties toward +∞, as ×
+    const bool sat = q > INT32_MAX || q < INT32_MIN;
+    const std::int32_t expect = q > INT32_MAX ? INT32_MAX : (q < INT32_MIN ? INT32_MIN : static_cast<std::int32_t>(q));
+    FixedStatus::reset();
+    const X r = acc.result();
+    ASSERT_EQ(r.raw(), expect) << "sum " << t << " of " << n << " terms";
+    ASSERT_EQ(FixedStatus::saturations, sat ? 1u : 0u) << "sum " << t;
+    saturated += sat;
+  }
+  EXPECT_GT(saturated, 1000);  // both kinds of sum were exercised
+  EXPECT_LT(saturated, 99000);
+  FixedStatus::reset();
+}
+
+TEST(Fixed, ProductSumsAreExactAndRoundedOnce) {
+  check_product_sums<22>(11);
+  check_product_sums<16>(12);
+  check_product_sums<30>(13);
+  check_product_sums<1>(14);
+  // Eight products of the most negative value: 2^65 raw², beyond 64 bits, saturates upward.
+  using X = Fixed<22>;
+  Fixed<22>::ProductSum big;
+  for (int i = 0; i < 8; ++i) big.add(X::lowest(), X::lowest());
+  EXPECT_EQ(big.result(), X::max());
+  EXPECT_EQ(FixedStatus::saturations, 1u);
+  FixedStatus::reset();
+  // One rounding where the operators round three times: 0.5 · 2^-22 is half a unit, which ×
+  // rounds up to one; three of them are 1.5 units, which the sum rounds (ties up) to 2, not 3.
+  X::ProductSum halves;
+  const X half = X::from_double(0.5), unit = X::epsilon();
+  for (int i = 0; i < 3; ++i) halves.add(half, unit);
+  EXPECT_EQ(halves.result().raw(), 2);
+  EXPECT_EQ((half * unit + half * unit + half * unit).raw(), 3);
+}
+
+TEST(Fixed, MulSubIsExactAndRoundedOnce) {
+  using X = Fixed<22>;
+  std::mt19937_64 rng(21);
+  for (int t = 0; t < 200000; ++t) {
+    const std::int32_t a = static_cast<std::int32_t>(rng()) >> (rng() % 31), b = static_cast<std::int32_t>(rng()) >> (rng() % 31),
+                       c = static_cast<std::int32_t>(rng()) >> (rng() % 31), d = static_cast<std::int32_t>(rng()) >> (rng() % 31);
+    const I128 q = (static_cast<I128>(a) * b - static_cast<I128>(c) * d + (I128{1} << 21)) >> 22;
+    const std::int32_t expect = q > INT32_MAX ? INT32_MAX : (q < INT32_MIN ? INT32_MIN : static_cast<std::int32_t>(q));
+    FixedStatus::reset();
+    ASSERT_EQ(mul_sub(X::from_raw(a), X::from_raw(b), X::from_raw(c), X::from_raw(d)).raw(), expect) << t;
+    ASSERT_EQ(FixedStatus::saturations, (q > INT32_MAX || q < INT32_MIN) ? 1u : 0u) << t;
+  }
+  // The extremes: (−2^31)(−2^31) − (2^31 − 1)(−2^31) is the largest difference, 2^63 − 2^31.
+  FixedStatus::reset();
+  EXPECT_EQ(mul_sub(X::lowest(), X::lowest(), X::max(), X::lowest()), X::max());
+  EXPECT_EQ(mul_sub(X::lowest(), X::max(), X::lowest(), X::lowest()), X::lowest());
+  EXPECT_EQ(FixedStatus::saturations, 2u);
+  FixedStatus::reset();
+}
+
 TEST(Fixed, IsConstexprAndCountsNothingAtCompileTime) {
   using Q = Fixed<16>;
   constexpr Q a = Q::from_double(1.5), b = Q::from_double(-0.25);
@@ -154,42 +242,88 @@ TEST(Fixed, IsConstexprAndCountsNothingAtCompileTime) {
 
 namespace {
 
-TEST(FixedMath, IntegerSquareRootIsRoundedExactly) {
-  for (std::uint64_t v : {0ull, 1ull, 2ull, 3ull, 4ull, 15ull, 16ull, 17ull, 1ull << 40, (1ull << 62) - 1, ~0ull >> 1}) {
-    const long double r = std::sqrt(static_cast<long double>(v));
-    EXPECT_EQ(wam::isqrt_round(v), static_cast<std::uint64_t>(std::floor(r + 0.5L))) << v;
-  }
-  std::mt19937_64 rng(7);
-  for (int k = 0; k < 100000; ++k) {
-    const std::uint64_t v = rng() >> (rng() % 40);
-    const long double r = std::sqrt(static_cast<long double>(v));
-    ASSERT_EQ(wam::isqrt_round(v), static_cast<std::uint64_t>(std::floor(r + 0.5L))) << v;
-  }
+// sqrt's result r is the root of R = raw · 2^F rounded to nearest exactly when
+// r² − r < R ≤ r² + r (no ties for integers): checked in 128 bits.
+__extension__ using U128 = unsigned __int128;
+
+template <int F>
+void expect_sqrt_exact(std::int32_t raw) {
+  using X = Fixed<F>;
+  const U128 R = static_cast<U128>(static_cast<std::uint64_t>(raw)) << F;
+  const U128 r = static_cast<std::uint64_t>(wam::sqrt(X::from_raw(raw)).raw());
+  ASSERT_TRUE(r * r - r < R && R <= r * r + r) << "Q" << F << " raw " << raw << " -> " << static_cast<std::uint64_t>(r);
 }
 
 template <int F>
-double sqrt_max_error() {
-  using X = Fixed<F>;
+void sqrt_exact_sweep() {
+  for (std::int32_t raw : {1, 2, 3, 4, 5, 15, 16, 17, 1 << 30, INT32_MAX - 1, INT32_MAX}) expect_sqrt_exact<F>(raw);
   std::mt19937 rng(F);
-  std::uniform_int_distribution<std::int32_t> pos(0, INT32_MAX);
-  double worst = 0.0;
-  for (int k = 0; k < 200000; ++k) {
-    const X x = X::from_raw(pos(rng) >> (k % 31));
-    worst = std::max(worst, std::fabs(wam::sqrt(x).to_double() - std::sqrt(x.to_double())));
-  }
-  return worst;
+  std::uniform_int_distribution<std::int32_t> pos(1, INT32_MAX);
+  for (int k = 0; k < 200000; ++k) expect_sqrt_exact<F>(std::max(1, pos(rng) >> (k % 31)));
 }
 
-TEST(FixedMath, SqrtWithinHalfAUnit) {
-  const double e16 = sqrt_max_error<16>(), e24 = sqrt_max_error<24>();
-  std::printf("[ max err ] fixed sqrt: Q16 %.3g (half unit %.3g), Q24 %.3g (half unit %.3g)\n", e16, 0.5 / 65536, e24,
-              0.5 / 16777216);
-  EXPECT_LE(e16, 0.5 / 65536 + 1e-12);
-  EXPECT_LE(e24, 0.5 / 16777216 + 1e-12);
+TEST(FixedMath, SqrtIsRoundedExactly) {
+  sqrt_exact_sweep<16>();
+  sqrt_exact_sweep<22>();
+  sqrt_exact_sweep<23>();  // an odd number of fraction bits: the other normalisation
+  sqrt_exact_sweep<24>();
+  sqrt_exact_sweep<30>();
+  sqrt_exact_sweep<1>();
   wam::FixedMathStatus::domain_errors = 0;
   EXPECT_EQ(wam::sqrt(Fixed<16>::from_int(-1)).raw(), 0);
   EXPECT_EQ(wam::FixedMathStatus::domain_errors, 1u);
+  EXPECT_EQ(wam::sqrt(Fixed<16>::from_raw(0)).raw(), 0);
+  EXPECT_EQ(wam::FixedMathStatus::domain_errors, 1u);
   static_assert(wam::sqrt(Fixed<16>::from_int(9)) == Fixed<16>::from_int(3), "constexpr");
+  static_assert(wam::sqrt(Fixed<22>::from_int(2)).raw() == 5931642, "√2 · 2^22 = 5931641.6");
+}
+
+TEST(FixedMath, ReciprocalRootSeedsAreTheIntervalsBest) {
+  for (int j = 8; j < 32; ++j) {
+    const long double lo = j / 8.0L, hi = (j + 1) / 8.0L;
+    const long double best = 2.0L / (std::sqrt(lo) + std::sqrt(hi)) * 4294967296.0L;
+    EXPECT_LE(std::fabs(static_cast<long double>(wam::detail::kRsqrtSeedQ32[j - 8]) - best), 0.5L) << j;
+  }
+}
+
+// Largest |rsqrt(x) − 1/√x| in units of 2^−F over x whose reciprocal root is representable, and
+// that every x whose root is beyond the range by more than the error bound saturates (counted).
+template <int F>
+double rsqrt_max_error_units() {
+  using X = Fixed<F>;
+  std::mt19937 rng(F + 100);
+  std::uniform_int_distribution<std::int32_t> pos(1, INT32_MAX);
+  const long double unit = std::ldexp(1.0L, -F), top = static_cast<long double>(INT32_MAX) * unit;
+  double worst = 0.0;
+  for (int k = 0; k < 300000; ++k) {
+    const std::int32_t raw = std::max(1, pos(rng) >> (k % 31));
+    const long double ref = 1.0L / std::sqrt(static_cast<long double>(raw) * unit);
+    wam::FixedStatus::reset();
+    const X y = wam::rsqrt(X::from_raw(raw));
+    if (ref >= top + 2.0L * unit) {
+      EXPECT_EQ(y, X::max()) << raw;
+      EXPECT_EQ(wam::FixedStatus::saturations, 1u) << raw;
+    } else {
+      worst = std::max(worst, static_cast<double>(std::fabs(static_cast<long double>(y.raw()) * unit - std::min(ref, top)) / unit));
+    }
+  }
+  wam::FixedStatus::reset();
+  return worst;
+}
+
+TEST(FixedMath, ReciprocalRootWithinOnePointOneUnits) {
+  const double e16 = rsqrt_max_error_units<16>(), e22 = rsqrt_max_error_units<22>(),
+               e23 = rsqrt_max_error_units<23>(), e24 = rsqrt_max_error_units<24>();
+  std::printf("[ max err ] fixed rsqrt, in units: Q16 %.3f, Q22 %.3f, Q23 %.3f, Q24 %.3f\n", e16, e22, e23, e24);
+  for (double e : {e16, e22, e23, e24}) EXPECT_LE(e, 1.1);
+  wam::FixedStatus::reset();
+  wam::FixedMathStatus::domain_errors = 0;
+  EXPECT_EQ(wam::rsqrt(Fixed<22>::from_raw(0)), Fixed<22>::max());  // 1/√0
+  EXPECT_EQ(wam::FixedStatus::divisions_by_zero, 1u);
+  EXPECT_EQ(wam::rsqrt(Fixed<22>::from_int(-4)).raw(), 0);
+  EXPECT_EQ(wam::FixedMathStatus::domain_errors, 1u);
+  wam::FixedStatus::reset();
+  static_assert(wam::rsqrt(Fixed<22>::from_int(4)) == Fixed<22>::from_double(0.5), "constexpr");
 }
 
 template <int F>
@@ -207,16 +341,16 @@ double sincos_max_error(double lo, double hi) {
   return worst;
 }
 
-TEST(FixedMath, CordicSinCosWithinTheirBounds) {
+TEST(FixedMath, SinCosWithinTheirBounds) {
   const double e16 = sincos_max_error<16>(-10.0, 10.0), e24 = sincos_max_error<24>(-10.0, 10.0),
                e29 = sincos_max_error<29>(-3.9, 3.9), e16big = sincos_max_error<16>(-30000.0, 30000.0);
   std::printf("[ max err ] fixed sincos over [-10, 10] rad: Q16 %.3g, Q24 %.3g; Q29 over [-3.9, 3.9]: %.3g; "
               "Q16 over [-3e4, 3e4]: %.3g\n", e16, e24, e29, e16big);
-  // Measured: Q16 0.50 unit, Q24 0.71 unit, Q29 8.6 units (CORDIC's own 2^-29 floor), Q16 at
-  // ±3e4 rad 0.57 unit (the reduction by k·π in Q29).
+  // Measured: Q16 0.50 unit, Q24 0.53 unit, Q29 1.45 units (the Q30 tables' and polynomials'
+  // own rounding), Q16 at ±3e4 rad 0.57 unit (the reduction by k·π in Q29).
   EXPECT_LE(e16, 0.6 / 65536);
-  EXPECT_LE(e24, 1.0 / 16777216);
-  EXPECT_LE(e29, 2.5e-8);
+  EXPECT_LE(e24, 0.6 / 16777216);
+  EXPECT_LE(e29, 2.0 / 536870912);
   EXPECT_LE(e16big, 0.6 / 65536);
 }
 
@@ -227,6 +361,58 @@ TEST(FixedMath, CordicSinCosWithinTheirBounds) {
 #include "wam/core/model_terms.h"
 
 namespace {
+
+// Eigen's products, dot(), squaredNorm() and the core's cross_ go through ProductSum /
+// mul_sub: every coefficient equals the once-rounded exact sum. Summing the operators instead
+// rounds each product, which differs on some of these random operands (counted below, so the
+// test would notice if the specialisations stopped applying).
+TEST(FixedCore, EigenDotProductsAndCrossRoundOnce) {
+  using X = Fixed<22>;
+  std::mt19937 rng(5);
+  std::uniform_int_distribution<std::int32_t> small(-(1 << 23), 1 << 23);  // |v| ≤ 2
+  auto fill = [&](auto& m) {
+    for (Eigen::Index i = 0; i < m.size(); ++i) m(i) = X::from_raw(small(rng));
+  };
+  int per_operation_differs = 0;
+  FixedStatus::reset();
+  for (int t = 0; t < 2000; ++t) {
+    wam::Mat<X, 4, 6> A;
+    wam::Vec<X, 6> x;
+    wam::Vec3<X> u, v;
+    fill(A);
+    fill(x);
+    fill(u);
+    fill(v);
+    const wam::Vec<X, 4> y = A * x;
+    for (int i = 0; i < 4; ++i) {
+      X::ProductSum ref;
+      X naive = X::from_raw(0);
+      for (int k = 0; k < 6; ++k) {
+        ref.add(A(i, k), x(k));
+        naive = naive + A(i, k) * x(k);
+      }
+      ASSERT_EQ(y(i), ref.result()) << t;
+      per_operation_differs += naive != y(i);
+    }
+    X::ProductSum dot, sq;
+    for (int k = 0; k < 3; ++k) {
+      dot.add(u(k), v(k));
+      sq.add(u(k), u(k));
+    }
+    ASSERT_EQ(u.dot(v), dot.result());
+    ASSERT_EQ(u.squaredNorm(), sq.result());
+    const wam::Vec3<X> w = wam::cross_<X>(u, v), w_minus = wam::cross_<X>(u - v, v);
+    ASSERT_EQ(w(0), mul_sub(u(1), v(2), u(2), v(1)));
+    ASSERT_EQ(w(1), mul_sub(u(2), v(0), u(0), v(2)));
+    ASSERT_EQ(w(2), mul_sub(u(0), v(1), u(1), v(0)));
+    const wam::Vec3<X> d = u - v;
+    ASSERT_EQ(w_minus(0), mul_sub(d(1), v(2), d(2), v(1)));  // an expression operand, evaluated once
+  }
+  EXPECT_EQ(FixedStatus::saturations, 0u);
+  EXPECT_GT(per_operation_differs, 100);
+  std::printf("[ info    ] 4x6 products: %d of 8000 coefficients differ from the per-operation rounding\n",
+              per_operation_differs);
+}
 
 TEST(FixedCore, KinematicsAndDynamicsCompileUnchangedAndTrackDouble) {
   using X = Fixed<22>;  // range ±512: the largest term, a link's weight in the RNEA, is under 100 N

@@ -28,13 +28,19 @@ LinkInertiasWorld<S, N> link_inertias_world(const RobotModel<S, N>& m, const For
   for (std::size_t i = 0; i < static_cast<std::size_t>(N); ++i) {
     const Pose<S>& f = fk.frame[i + 1];
     w.com[i] = f.R * m.link[i].com + f.p;
-    w.inertia[i] = f.R * m.link[i].inertia * f.R.transpose();
+    // R I Rᵀ is symmetric: its lower triangle from (R I) and R's rows, mirrored (15 dot
+    // products instead of 18).
+    const Mat3<S> RI = f.R * m.link[i].inertia;
+    for (int c = 0; c < 3; ++c)
+      for (int r = c; r < 3; ++r) w.inertia[i](c, r) = w.inertia[i](r, c) = RI.row(r).dot(f.R.row(c));
   }
   return w;
 }
 
 // H(q), composite rigid body algorithm. Composite body i = links i..N-1 with mass M, COM c and
-// inertia Ic about c. A unit rate of joint i (axis z through o) gives it the momentum rate
+// inertia Ic about c. Joining link i (mass m_i, COM com_i) to composite i+1 moves the inertias
+// of both to the new COM; the two parallel-axis terms add up to one, μ (|d|² 1 − d dᵀ) with
+// d = com_i − c and μ = M m_i / (M + m_i) (RobotModel::composite_mu). A unit rate of joint i (axis z through o) gives it the momentum rate
 // f = M z × (c − o), and the moment about any point x is Ic z + (c − x) × f; H_ji is that moment
 // about joint j's axis, for j ≤ i.
 template <typename S, int N>
@@ -47,20 +53,16 @@ Mat<S, N, N> mass_matrix(const RobotModel<S, N>& m, const ForwardKinematics<S, N
   for (int i = N - 1; i >= 0; --i) {
     const auto ui = static_cast<std::size_t>(i);
     // Add link i to the composite (parallel-axis theorem about the new composite COM).
-    const S mi = m.link[ui].mass;
-    const S Mn = M + mi;
-    const Vec3<S> cn = Mn > S(0) ? Vec3<S>((M * c + mi * w.com[ui]) * (S(1) / Mn)) : c;  // one division
-    const Vec3<S> d1 = c - cn, d2 = w.com[ui] - cn;
-    Ic += w.inertia[ui] + M * (d1.squaredNorm() * Mat3<S>::Identity() - d1 * d1.transpose()) +
-          mi * (d2.squaredNorm() * Mat3<S>::Identity() - d2 * d2.transpose());
-    M = Mn;
-    c = cn;
+    const Vec3<S> d = w.com[ui] - c;
+    Ic += w.inertia[ui] + m.composite_mu[ui] * (d.squaredNorm() * Mat3<S>::Identity() - d * d.transpose());
+    M += m.link[ui].mass;
+    c = m.composite_keep[ui] * c + m.composite_add[ui] * w.com[ui];  // robot_model.h
     const Vec3<S> zi = fk.frame[ui].R.col(2);
-    const Vec3<S> f = M * zi.cross(c - fk.frame[ui].p);
+    const Vec3<S> f = M * cross_<S>(zi, c - fk.frame[ui].p);
     const Vec3<S> n_c = Ic * zi;  // moment about the composite COM
     for (int j = 0; j <= i; ++j) {
       const Pose<S>& fj = fk.frame[static_cast<std::size_t>(j)];
-      const S h = fj.R.col(2).dot(n_c + (c - fj.p).cross(f));
+      const S h = fj.R.col(2).dot(n_c + cross_<S>(c - fj.p, f));
       H(j, i) = h;
       H(i, j) = h;
     }
@@ -69,8 +71,9 @@ Mat<S, N, N> mass_matrix(const RobotModel<S, N>& m, const ForwardKinematics<S, N
 }
 
 // Recursive Newton–Euler: τ = H_links(q) q̈ + c(q, q̇) + g(q) for the links, plus the reflected
-// rotor inertia times q̈. Gravity enters as a base acceleration of −g.
-template <typename S, int N>
+// rotor inertia times q̈. Gravity enters as a base acceleration of −g. kAcceleration = false
+// takes q̈ = 0 without multiplying by it (C, and g, on every tick: 28 products fewer).
+template <typename S, int N, bool kAcceleration = true>
 Vec<S, N> inverse_dynamics(const RobotModel<S, N>& m, const ForwardKinematics<S, N>& fk,
                            const LinkInertiasWorld<S, N>& w, const Vec<S, N>& dq, const Vec<S, N>& ddq,
                            const Vec3<S>& gravity) {
@@ -82,14 +85,15 @@ Vec<S, N> inverse_dynamics(const RobotModel<S, N>& m, const ForwardKinematics<S,
     const Pose<S>& prev = fk.frame[ui];
     const Vec3<S> z = prev.R.col(2);
     const Vec3<S> zq = z * dq(i);
-    dom += om.cross(zq) + z * ddq(i);
+    if constexpr (kAcceleration) dom += cross_<S>(om, zq) + z * ddq(i);
+    else dom += cross_<S>(om, zq);
     om += zq;
     const Vec3<S> rc = w.com[ui] - prev.p;
-    const Vec3<S> a_c = a_o + dom.cross(rc) + om.cross(om.cross(rc));
+    const Vec3<S> a_c = a_o + cross_<S>(dom, rc) + cross_<S>(om, cross_<S>(om, rc));
     F[ui] = m.link[ui].mass * a_c;
-    Nm[ui] = w.inertia[ui] * dom + om.cross(w.inertia[ui] * om);
+    Nm[ui] = w.inertia[ui] * dom + cross_<S>(om, w.inertia[ui] * om);
     const Vec3<S> r = fk.frame[ui + 1].p - prev.p;
-    a_o += dom.cross(r) + om.cross(om.cross(r));
+    a_o += cross_<S>(dom, r) + cross_<S>(om, cross_<S>(om, r));
   }
   Vec<S, N> tau;
   Vec3<S> f = Vec3<S>::Zero(), n = Vec3<S>::Zero();  // wrench transmitted to link i+1, about o_{i+1}
@@ -97,25 +101,26 @@ Vec<S, N> inverse_dynamics(const RobotModel<S, N>& m, const ForwardKinematics<S,
     const auto ui = static_cast<std::size_t>(i);
     const Pose<S>& prev = fk.frame[ui];
     // Moment about o_i (joint i's axis point) of everything link i and its successors need.
-    n = Nm[ui] + (w.com[ui] - prev.p).cross(F[ui]) + n + (fk.frame[ui + 1].p - prev.p).cross(f);
+    n = Nm[ui] + cross_<S>(w.com[ui] - prev.p, F[ui]) + n + cross_<S>(fk.frame[ui + 1].p - prev.p, f);
     f = F[ui] + f;
     tau(i) = prev.R.col(2).dot(n);
   }
-  return tau + m.rotor_inertia * ddq;
+  if constexpr (kAcceleration) return tau + m.rotor_inertia * ddq;
+  else return tau;
 }
 
 // C(q, q̇) = Coriolis/centrifugal + gravity (the paper's C, Eq. 18), gravity as configured.
 template <typename S, int N>
 Vec<S, N> bias_forces(const RobotModel<S, N>& m, const ForwardKinematics<S, N>& fk,
                       const LinkInertiasWorld<S, N>& w, const Vec<S, N>& dq, const Vec3<S>& gravity) {
-  return inverse_dynamics<S, N>(m, fk, w, dq, Vec<S, N>::Zero(), gravity);
+  return inverse_dynamics<S, N, false>(m, fk, w, dq, Vec<S, N>::Zero(), gravity);
 }
 
 // g(q): the gravity torque alone.
 template <typename S, int N>
 Vec<S, N> gravity_torque(const RobotModel<S, N>& m, const ForwardKinematics<S, N>& fk,
                          const LinkInertiasWorld<S, N>& w, const Vec3<S>& gravity) {
-  return inverse_dynamics<S, N>(m, fk, w, Vec<S, N>::Zero(), Vec<S, N>::Zero(), gravity);
+  return inverse_dynamics<S, N, false>(m, fk, w, Vec<S, N>::Zero(), Vec<S, N>::Zero(), gravity);
 }
 
 }  // namespace wam

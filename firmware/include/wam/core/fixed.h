@@ -43,7 +43,10 @@ class Fixed {
   static constexpr Raw kRawMax = std::numeric_limits<Raw>::max();
   static constexpr Raw kRawMin = std::numeric_limits<Raw>::min();
 
-  constexpr Fixed() noexcept = default;
+  // Trivial, as float's: `Fixed x;` is uninitialised and `Fixed x{}` is zero. A zeroing default
+  // constructor made every Eigen matrix of Fixed a memset (2,900 instructions per Cortex-M3
+  // tick, 7 %, for matrices the core overwrites anyway).
+  Fixed() noexcept = default;
   // An integer, exactly (saturated): what the core's S(0), S(1) literals need.
   explicit constexpr Fixed(int v) noexcept : raw_(from_int(v).raw_) {}
   // A double (or float), rounded and saturated as from_double: what static_cast and Eigen's
@@ -51,11 +54,7 @@ class Fixed {
   explicit constexpr Fixed(double v) noexcept : raw_(from_double(v).raw_) {}
   explicit constexpr operator double() const noexcept { return to_double(); }
 
-  static constexpr Fixed from_raw(Raw r) noexcept {
-    Fixed x;
-    x.raw_ = r;
-    return x;
-  }
+  static constexpr Fixed from_raw(Raw r) noexcept { return Fixed(r, RawTag{}); }
   // Rounded to nearest, saturated.
   static constexpr Fixed from_double(double v) noexcept {
     if (!(v == v)) {  // NaN
@@ -118,6 +117,74 @@ class Fixed {
     const Wide abs_rem2 = 2 * (rem < 0 ? -rem : rem), abs_d = d < 0 ? -d : d;
     return from_wide(abs_rem2 >= abs_d ? (neg ? q - 1 : q + 1) : q);
   }
+  // Σ ±aᵢ bᵢ in one rounding: the raw products summed exactly in 96 bits (a 64-bit sum and a
+  // word of carries and signs, so no sum of products can wrap), then rounded as × rounds (ties
+  // toward +∞) and saturated, counted, once. At least as accurate as the operators, and on the
+  // Cortex-M3 4 instructions per term (SMULL, ADDS, ADCS, ADC: inline assembly, as GCC
+  // materialises the carries otherwise) instead of a rounding and a range test per
+  // multiplication and per addition. fixed_eigen.h sends Eigen's dot products, squared norms and
+  // the coefficients of small matrix products here, and cross() of the core's 3-vectors.
+  // add_portable and sub_portable are the same in C++: the other targets' code, and the
+  // reference that board/probes/product_sum_main.cpp holds the assembly to on the Cortex-M3.
+  class ProductSum {
+   public:
+    WAM_FIXED_INLINE void add(Fixed a, Fixed b) noexcept { accumulate<false>(a, b); }
+    // − a b (a cross product's second term).
+    WAM_FIXED_INLINE void sub(Fixed a, Fixed b) noexcept { accumulate<true>(a, b); }
+    constexpr void add_portable(Fixed a, Fixed b) noexcept { accumulate_portable<false>(a, b); }
+    constexpr void sub_portable(Fixed a, Fixed b) noexcept { accumulate_portable<true>(a, b); }
+    WAM_FIXED_INLINE constexpr Fixed result() const noexcept {
+      const Wide s = static_cast<Wide>((std::uint64_t{hi_} << 32) | lo_);  // rounding half included
+      if (top_ != (s < 0 ? -1 : 0)) return overflow(top_ >= 0);           // beyond 64 bits
+      const Wide q = s >> F;
+      if (q != static_cast<Raw>(q)) return overflow(q > 0);
+      return from_raw(static_cast<Raw>(q));
+    }
+
+   private:
+    // lo, hi ±= the product's two words with carry (borrow), top ±= the carry and the product's
+    // sign word (ph >> 31).
+#define WAM_PRODUCT_SUM_ASM(OP, OPC)                                                          \
+  asm("smull %[pl], %[ph], %[a], %[b]\n\t" OP "s %[lo], %[lo], %[pl]\n\t" OPC "s %[hi], %[hi], %[ph]\n\t" OPC \
+      " %[top], %[top], %[ph], asr #31"                                                        \
+      : [pl] "=&r"(pl), [ph] "=&r"(ph), [lo] "+r"(lo_), [hi] "+r"(hi_), [top] "+r"(top_)       \
+      : [a] "r"(a.raw_), [b] "r"(b.raw_)                                                       \
+      : "cc")
+    template <bool kSubtract>
+    WAM_FIXED_INLINE void accumulate(Fixed a, Fixed b) noexcept {
+#if defined(__ARM_ARCH_7M__) || defined(__ARM_ARCH_7EM__)
+      std::uint32_t pl, ph;
+      if constexpr (kSubtract) WAM_PRODUCT_SUM_ASM("sub", "sbc");
+      else WAM_PRODUCT_SUM_ASM("add", "adc");
+#else
+      accumulate_portable<kSubtract>(a, b);
+#endif
+    }
+#undef WAM_PRODUCT_SUM_ASM
+    template <bool kSubtract>
+    constexpr void accumulate_portable(Fixed a, Fixed b) noexcept {
+      const Wide p = Wide{a.raw_} * b.raw_;
+      const std::uint64_t acc = (std::uint64_t{hi_} << 32) | lo_;
+      const std::uint64_t next = kSubtract ? acc - static_cast<std::uint64_t>(p) : acc + static_cast<std::uint64_t>(p);
+      const std::int32_t carry = kSubtract ? (next > acc ? 1 : 0) : (next < acc ? 1 : 0);
+      const std::int32_t sign = p < 0 ? -1 : 0;
+      top_ += kSubtract ? -(sign + carry) : sign + carry;
+      lo_ = static_cast<std::uint32_t>(next);
+      hi_ = static_cast<std::uint32_t>(next >> 32);
+    }
+
+    std::uint32_t lo_ = std::uint32_t{1} << (F - 1), hi_ = 0;  // starts at half a unit: rounding
+    std::int32_t top_ = 0;
+  };
+
+  // a b − c d in one rounding (a cross product's component). Exact in 64 bits: each raw
+  // product lies in [−2^62 + 2^31, 2^62], so their difference is within ±(2^63 − 2^31).
+  friend WAM_FIXED_INLINE constexpr Fixed mul_sub(Fixed a, Fixed b, Fixed c, Fixed d) noexcept {
+    const Wide q = (Wide{a.raw_} * b.raw_ - Wide{c.raw_} * d.raw_ + (Wide{1} << (F - 1))) >> F;
+    if (q != static_cast<Raw>(q)) return overflow(q > 0);
+    return from_raw(static_cast<Raw>(q));
+  }
+
   constexpr Fixed& operator+=(Fixed b) noexcept { return *this = *this + b; }
   constexpr Fixed& operator-=(Fixed b) noexcept { return *this = *this - b; }
   constexpr Fixed& operator*=(Fixed b) noexcept { return *this = *this * b; }
@@ -161,7 +228,10 @@ class Fixed {
     return up ? max() : lowest();
   }
 
-  Raw raw_ = 0;
+  struct RawTag {};
+  constexpr Fixed(Raw r, RawTag) noexcept : raw_(r) {}
+
+  Raw raw_;
 };
 
 }  // namespace wam

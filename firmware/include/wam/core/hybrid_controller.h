@@ -85,7 +85,7 @@ struct TickInput {
 template <typename S>
 struct TickOutput {
   static constexpr int Q = wam4::kJoints;
-  Vec<S, Q> tau;                  // commanded joint torque, N·m: finite, within the limits
+  Vec<S, Q> tau = Vec<S, Q>::Zero();  // commanded joint torque, N·m: finite, within the limits
   Status status = Status::kOk;
   // Diagnostics of this tick (meaningful when no fault stopped the tick before they were made).
   S jacobian_min_eig = S(0);      // s of pseudo_inverse.h
@@ -110,6 +110,10 @@ class HybridController {
   Status configure(const HybridConfig<S>& cfg) {
     cfg_ = cfg;
     config_status_ = validate(cfg);
+    // The anti-windup bound on the force integral, |z_i| ≤ limit_i / Ki_i, once per configuration
+    // rather than four divisions per tick (each a 64-bit integer division in fixed point).
+    for (int i = 0; i < Q; ++i)
+      integral_bound_(i) = cfg.ki(i) > S(0) ? cfg.integral_limit_nm(i) / cfg.ki(i) : S(0);
     return config_status_;
   }
 
@@ -184,7 +188,7 @@ class HybridController {
         // Force integral: candidate ∫ Jᵀ (f̂cd − f̂c) dt, clamped so |Ki ∫| ≤ limit (anti-windup).
         VecQ z = force_integral_ + cfg_.period_s * (m.J.transpose() * (in.wrench_desired - in.wrench_measured));
         for (int i = 0; i < Q; ++i) {
-          const S bound = cfg_.ki(i) > S(0) ? cfg_.integral_limit_nm(i) / cfg_.ki(i) : S(0);
+          const S bound = integral_bound_(i);
           if (z(i) > bound) { z(i) = bound; out.status |= Status::kIntegratorClamped; }
           if (z(i) < -bound) { z(i) = -bound; out.status |= Status::kIntegratorClamped; }
         }
@@ -270,6 +274,7 @@ class HybridController {
   Mat6<S> omega_mo_ = Mat6<S>::Identity();
   Mat6<S> omega_fo_ = Mat6<S>::Zero();
   VecQ force_integral_ = VecQ::Zero();
+  VecQ integral_bound_ = VecQ::Zero();  // limit / Ki (configure)
 };
 
 }  // namespace wam

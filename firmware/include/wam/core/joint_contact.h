@@ -49,10 +49,10 @@ JointContact<S, Q, M> joint_contact(const Mat<S, 6, Q>& J, const Mat<S, 6, M>& N
   using JC = JointContact<S, Q, M>;
   JC jc;
   const Mat<S, Q, M> JtN = J.transpose() * N;  // Eq. 7
-  // Compared squared, so the m = 1 path needs no square root: ‖JᵀN‖² > tol².
-  const S tol = Tolerance<S>::rank_relative() * sqrt_<S>(J.squaredNorm() * N.squaredNorm());
   if constexpr (M == 1) {
-    if (JtN.squaredNorm() > tol * tol) {
+    // Compared squared, so the m = 1 path takes no square root: ‖JᵀN‖² > tol² = eps ‖J‖²_F ‖N‖²_F
+    // (rank_relative² = eps; two integer square roots, 1,000 instructions, on the Cortex-M3).
+    if (JtN.squaredNorm() > Tolerance<S>::eps() * (J.squaredNorm() * N.squaredNorm())) {
       jc.Nj = JtN;
       jc.rank = 1;
     } else {
@@ -64,6 +64,7 @@ JointContact<S, Q, M> joint_contact(const Mat<S, 6, Q>& J, const Mat<S, 6, M>& N
     }
     return jc;
   } else {
+    const S tol = Tolerance<S>::rank_relative() * sqrt_<S>(J.squaredNorm() * N.squaredNorm());
     Eigen::JacobiSVD<Mat<S, Q, M>> svd(JtN, Eigen::ComputeFullU | Eigen::ComputeFullV);
 #if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic push

@@ -84,7 +84,7 @@ Mat<S, 6, N> jacobian(const ForwardKinematics<S, N>& fk) {
   for (int i = 0; i < N; ++i) {
     const Pose<S>& f = fk.frame[static_cast<std::size_t>(i)];
     const Vec3<S> z = f.R.col(2);
-    J.template block<3, 1>(0, i) = z.cross(p - f.p);
+    J.template block<3, 1>(0, i) = cross_<S>(z, p - f.p);
     J.template block<3, 1>(3, i) = z;
   }
   return J;
@@ -99,11 +99,11 @@ Vec6<S> jdot_qdot(const ForwardKinematics<S, N>& fk, const Vec<S, N>& dq) {
   for (int i = 0; i < N; ++i) {
     const Pose<S>& prev = fk.frame[static_cast<std::size_t>(i)];
     const Vec3<S> zq = prev.R.col(2) * dq(i);
-    dw += w.cross(zq);
+    dw += cross_<S>(w, zq);
     w += zq;
     const Vec3<S>& next = (i + 1 < N) ? fk.frame[static_cast<std::size_t>(i + 1)].p : fk.tool.p;
     const Vec3<S> r = next - prev.p;
-    a += dw.cross(r) + w.cross(w.cross(r));
+    a += cross_<S>(dw, r) + cross_<S>(w, cross_<S>(w, r));
   }
   Vec6<S> out;
   out.template head<3>() = a;

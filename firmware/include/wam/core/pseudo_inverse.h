@@ -51,9 +51,9 @@ struct PinvResult {
 // min_pivot is the smallest pivot met.
 //
 // kDivide: divide by each diagonal entry (16 divisions for Q = 4), or multiply by one reciprocal
-// per column (4). A float division is one instruction on the Cortex-M4F (dividing measured 7
-// instructions per pseudo-inverse fewer there); a fixed-point division is a 64-bit integer
-// division, which the reciprocals keep to 4. Always inlined: called out of line (GCC 12 -O3
+// root per column (4, rsqrt_). A float division is one instruction on the Cortex-M4F (dividing
+// measured 7 instructions per pseudo-inverse fewer there); a fixed-point division is a 64-bit
+// integer division, which the reciprocal roots avoid. Always inlined: called out of line (GCC 12 -O3
 // declines to inline it), the factor goes through memory, 110 instructions more on the M4F.
 template <typename S, int Q, bool kDivide = false>
 __attribute__((always_inline)) inline bool inverse_cholesky_factor(const Mat<S, Q, Q>& A, Mat<S, Q, Q>& Li,
@@ -66,13 +66,14 @@ __attribute__((always_inline)) inline bool inverse_cholesky_factor(const Mat<S, 
     for (int k = 0; k < j; ++k) d -= L(j, k) * L(j, k);
     if (d < min_pivot) min_pivot = d;
     if (!(d > S(0))) return false;
-    const S ljj = sqrt_<S>(d);
-    L(j, j) = ljj;
-    if constexpr (!kDivide) inv(j) = S(1) / ljj;
+    // Without division only the reciprocal of L(j, j) is used: 1/√d (rsqrt_: three integer
+    // Newton steps in fixed point), and L's diagonal is never read.
+    if constexpr (kDivide) L(j, j) = sqrt_<S>(d);
+    else inv(j) = rsqrt_<S>(d);
     for (int i = j + 1; i < Q; ++i) {
       S v = A(i, j);
       for (int k = 0; k < j; ++k) v -= L(i, k) * L(j, k);
-      if constexpr (kDivide) L(i, j) = v / ljj;
+      if constexpr (kDivide) L(i, j) = v / L(j, j);
       else L(i, j) = v * inv(j);
     }
   }
@@ -121,16 +122,32 @@ template <typename S, int Q, PinvForm kForm>
 PinvResult<S, Q> damped_pinv_as(const Mat<S, 6, Q>& J, const PinvConfig<S>& cfg) {
   static_assert(Q <= 6, "J must be tall or square");
   PinvResult<S, Q> r;
-  const Mat<S, Q, Q> A = J.transpose() * J;
+  constexpr bool kFactored = kForm == PinvForm::kFactored;
+  // JᵀJ. The factored form takes its lower triangle and mirrors it (10 dot products for Q = 4,
+  // not 16: 300 instructions fewer on the Cortex-M3); the float form keeps Eigen's unrolled
+  // product, 70 instructions fewer on the M4F than the loops.
+  Mat<S, Q, Q> A;
+  if constexpr (kFactored) {
+    for (int c = 0; c < Q; ++c)
+      for (int i = c; i < Q; ++i) A(c, i) = A(i, c) = J.col(i).dot(J.col(c));
+  } else {
+    A = J.transpose() * J;
+  }
   Mat<S, Q, Q> X;  // (JᵀJ)⁻¹ or L⁻¹, by the form
   S min_pivot;
   // s = 1/tr(A⁻¹). Every Cholesky pivot (a Schur complement) bounds λ_min from above, so a
   // non-positive pivot means s = 0.
-  constexpr bool kFactored = kForm == PinvForm::kFactored;
   if (kFactored ? inverse_cholesky_factor<S, Q>(A, X, min_pivot) : spd_inverse<S, Q>(A, X, min_pivot)) {
     if constexpr (kForm == PinvForm::kFactored) {
       constexpr S k32 = sc<S>(1.0 / 32.0), k1024 = sc<S>(1.0 / 1024.0);  // at compile time
-      const S t = (X * k32).squaredNorm();  // the zeros above the diagonal add nothing
+      S t(0);  // ‖L⁻¹/32‖²_F over the lower triangle (the rest is zero)
+      {
+        Vec<S, Q * (Q + 1) / 2> scaled;
+        int n = 0;
+        for (int c = 0; c < Q; ++c)
+          for (int i = c; i < Q; ++i) scaled(n++) = X(i, c) * k32;
+        t = scaled.squaredNorm();
+      }
       r.min_eig_bound = (isfinite_<S>(t) && t > S(0)) ? k1024 / t : S(0);
     } else {
       const S tr = X.trace();
@@ -147,8 +164,12 @@ PinvResult<S, Q> damped_pinv_as(const Mat<S, 6, Q>& J, const PinvConfig<S>& cfg)
     else spd_inverse<S, Q>(Ad, X, min_pivot);
   }
   if constexpr (kForm == PinvForm::kFactored) {
-    const Mat<S, Q, 6> B = X * J.transpose();  // L⁻¹ Jᵀ
-    r.pinv = X.transpose() * B;
+    // L⁻¹ Jᵀ and then L⁻ᵀ (L⁻¹ Jᵀ), each row or column only over L⁻¹'s lower triangle.
+    Mat<S, Q, 6> B;
+    for (int i = 0; i < Q; ++i)
+      for (int k = 0; k < 6; ++k) B(i, k) = X.row(i).head(i + 1).dot(J.row(k).head(i + 1));
+    for (int i = 0; i < Q; ++i)
+      for (int k = 0; k < 6; ++k) r.pinv(i, k) = X.col(i).tail(Q - i).dot(B.col(k).tail(Q - i));
   } else {
     r.pinv = X * J.transpose();
   }

@@ -31,6 +31,13 @@ struct RobotModel {
   Vec<S, N> q_min, q_max;          // rad
   Vec<S, N> torque_limit;          // N·m, symmetric
   Vec3<S> gravity;                 // m/s², base frame
+  // The composite-rigid-body algorithm's mass constants (dynamics.h): composite i = links
+  // i..N−1 of mass M_i has its COM at keep_i c_{i+1} + add_i com_i, with keep_i = M_{i+1} / M_i
+  // and add_i = m_i / M_i (1 and 0 for a massless composite), and joining link i to composite
+  // i+1 adds μ_i (|d|² 1 − d dᵀ), d = com_i − c_{i+1}, to the inertia about the new COM, with
+  // the reduced mass μ_i = M_{i+1} m_i / M_i. Formed here in double, so the tick divides by no
+  // mass (4 integer divisions in fixed point).
+  std::array<S, N> composite_keep, composite_add, composite_mu;
 
   static RobotModel from_params(const ArmParams<N>& p) {
     RobotModel m;
@@ -52,6 +59,15 @@ struct RobotModel {
       m.torque_limit(r) = sc<S>(p.torque_limit_nm[static_cast<std::size_t>(r)]);
     }
     for (int k = 0; k < 3; ++k) m.gravity(k) = sc<S>(p.gravity_m_s2[static_cast<std::size_t>(k)]);
+    double outer = 0.0;  // M_{i+1}
+    for (int i = N - 1; i >= 0; --i) {
+      const auto ui = static_cast<std::size_t>(i);
+      const double mi = p.links[ui].mass_kg, total = outer + mi;
+      m.composite_keep[ui] = sc<S>(total > 0.0 ? outer / total : 1.0);
+      m.composite_add[ui] = sc<S>(total > 0.0 ? mi / total : 0.0);
+      m.composite_mu[ui] = sc<S>(total > 0.0 ? outer * mi / total : 0.0);
+      outer = total;
+    }
     return m;
   }
 

@@ -68,6 +68,9 @@ struct ScalarMath {
     }
   }
   static S sqrt(S x) noexcept { return std::sqrt(x); }
+  // 1/√x (x > 0): a fixed-point scalar computes it directly (fixed_math.h), cheaper than a
+  // root and a division.
+  static S rsqrt(S x) noexcept { return S(1) / std::sqrt(x); }
   static S abs(S x) noexcept { return std::fabs(x); }
   static bool isfinite(S x) noexcept { return std::isfinite(x); }
   // Range events so far (a fixed-point scalar's saturations and divisions by zero: fixed.h); a
@@ -95,6 +98,10 @@ void sincos_(S x, S& s, S& c) noexcept {
 template <typename S>
 S sqrt_(S x) noexcept {
   return ScalarMath<S>::sqrt(x);
+}
+template <typename S>
+S rsqrt_(S x) noexcept {
+  return ScalarMath<S>::rsqrt(x);
 }
 template <typename S>
 S abs_(S x) noexcept {

@@ -21,6 +21,20 @@ using Mat3 = Mat<S, 3, 3>;
 template <typename S>
 using Mat6 = Mat<S, 6, 6>;
 
+// a × b for 3-vectors (Eigen expressions): what the core calls instead of .cross(), so that a
+// scalar can supply its own (fixed_eigen.h: each component's two products in one rounding).
+template <typename S>
+struct CrossProduct {
+  template <typename A, typename B>
+  static Vec3<S> run(const A& a, const B& b) {
+    return a.cross(b);
+  }
+};
+template <typename S, typename A, typename B>
+Vec3<S> cross_(const Eigen::MatrixBase<A>& a, const Eigen::MatrixBase<B>& b) {
+  return CrossProduct<S>::run(a.derived(), b.derived());
+}
+
 // A rigid transform as rotation + translation (cheaper than a 4x4 homogeneous matrix).
 template <typename S>
 struct Pose {
