@@ -56,8 +56,9 @@ endfunction()
 # of HybridController<SCALAR>::tick (SCALAR as the demangler spells it, default float), within
 # budget; STACK_ARGS go on to scripts/stack-depth: more roots, --indirect targets).
 function(wam_image_checks name)
-  cmake_parse_arguments(A "TICK" "SCALAR;FLASH_BUDGET;RAM_BUDGET" "STACK_ARGS" ${ARGN})
+  cmake_parse_arguments(A "TICK" "SCALAR;FLASH_BUDGET;RAM_BUDGET;TICK_STACK_BUDGET" "STACK_ARGS" ${ARGN})
   wam_default(A_SCALAR float)
+  wam_default(A_TICK_STACK_BUDGET ${WAM_TICK_STACK_BUDGET})
   wam_default(A_FLASH_BUDGET ${WAM_FLASH_BUDGET})
   wam_default(A_RAM_BUDGET ${WAM_RAM_BUDGET})
   get_target_property(board ${name} WAM_BOARD)
@@ -68,7 +69,7 @@ function(wam_image_checks name)
   set(tick_args "")
   if(A_TICK)
     set(tick "HybridController<${A_SCALAR}>::tick")
-    set(tick_args --root "${tick}" --budget "${tick}=${WAM_TICK_STACK_BUDGET}")
+    set(tick_args --root "${tick}" --budget "${tick}=${A_TICK_STACK_BUDGET}")
   endif()
   # The call graphs (-fcallgraph-info=su, toolchains/arm-none-eabi.cmake) of the core's, the
   # board's and the image's own objects.
@@ -102,7 +103,10 @@ endif()
 
 # The Cortex-M3: the self-test on QEMU's mps2-an385 (Arm's AN385 FPGA image: code memory at 0,
 # data at 0x20000000; board/mps2_an385/), with the core's scalar a parameter.
-if(WAM_MCU_CORE STREQUAL "cortex-m3")
+# The Cortex-M3 and Cortex-M0+ self-tests run on QEMU's mps2-an385 (a Cortex-M3): ARMv6-M is a
+# subset of ARMv7-M, so the M3 executes the M0+ build's own instruction stream and -icount counts
+# those instructions (not M0+ cycles: its timings differ).
+if(WAM_MCU_CORE STREQUAL "cortex-m3" OR WAM_MCU_CORE STREQUAL "cortex-m0plus")
   wam_board(mps2_an385 mps2_an385/mps2_an385.ld mps2_an385/startup.cpp)
 
   # A self-test image carries 32,256 bytes of golden vectors (192 of 168 bytes) that no firmware
@@ -120,8 +124,9 @@ if(WAM_MCU_CORE STREQUAL "cortex-m3")
   # and <name>_stack_depth as for every image, within WAM_M3_SELFTEST_FLASH_BUDGET and
   # WAM_RAM_BUDGET unless given.
   function(wam_m3_selftest name)
-    cmake_parse_arguments(A "" "FIXED;BUDGET;FLASH_BUDGET;RAM_BUDGET" "" ${ARGN})
+    cmake_parse_arguments(A "" "FIXED;BUDGET;FLASH_BUDGET;RAM_BUDGET;TICK_STACK_BUDGET" "" ${ARGN})
     wam_default(A_BUDGET none)
+    wam_default(A_TICK_STACK_BUDGET ${WAM_TICK_STACK_BUDGET})
     wam_default(A_FLASH_BUDGET ${WAM_M3_SELFTEST_FLASH_BUDGET})
     wam_default(A_RAM_BUDGET ${WAM_RAM_BUDGET})
     wam_image(${name} BOARD mps2_an385 SOURCES mps2_an385/selftest_main.cpp)
@@ -135,18 +140,33 @@ if(WAM_MCU_CORE STREQUAL "cortex-m3")
     add_test(NAME ${name}_qemu COMMAND ${PROJECT_SOURCE_DIR}/tests/mcu/selftest_qemu.sh --calibrated
              ${PROJECT_SOURCE_DIR}/scripts/run-qemu $<TARGET_FILE:${name}> ${A_BUDGET} --machine mps2-an385)
     set_tests_properties(${name}_qemu PROPERTIES LABELS "mcu;qemu;selftest" TIMEOUT 180)
-    wam_image_checks(${name} TICK SCALAR "${scalar}" FLASH_BUDGET ${A_FLASH_BUDGET} RAM_BUDGET ${A_RAM_BUDGET})
+    wam_image_checks(${name} TICK SCALAR "${scalar}" FLASH_BUDGET ${A_FLASH_BUDGET} RAM_BUDGET ${A_RAM_BUDGET}
+                     TICK_STACK_BUDGET ${A_TICK_STACK_BUDGET})
   endfunction()
 
-  if(WAM_GOLDEN_HEADER)
+  if(NOT WAM_GOLDEN_HEADER)
+    message(STATUS "WAM_GOLDEN_HEADER not set: the ${WAM_MCU_CORE} self-test images are not built")
+  elseif(WAM_MCU_CORE STREQUAL "cortex-m3")
+    # Fixed::ProductSum's assembly against its portable code (board/probes/product_sum_main.cpp).
+    wam_image(product_sum_m3 BOARD mps2_an385 SOURCES probes/product_sum_main.cpp)
+    add_test(NAME product_sum_m3_qemu COMMAND ${PROJECT_SOURCE_DIR}/scripts/run-qemu --machine mps2-an385
+             --timeout 120 $<TARGET_FILE:product_sum_m3>)
+    set_tests_properties(product_sum_m3_qemu PROPERTIES LABELS "mcu;qemu;fixed" TIMEOUT 180
+                         PASS_REGULAR_EXPRESSION "product_sum: PASS")
     # Software float: about 23 times the M4F's instructions, reported, not budgeted.
     wam_m3_selftest(selftest_m3)
-    # The fixed-point core (wam::FixedCore, Q9.22; firmware/FIXED_POINT.md). Measured: 40,065
-    # mean, 43,320 max per tick, 3.3x fewer than software float. Issue 6's goal is 25,000 (5x);
-    # until the core gets there this budget guards against regressions only.
-    wam_m3_selftest(selftest_m3_fixed FIXED 22 BUDGET 50000)
+    # The fixed-point core (wam::FixedCore, Q9.22; firmware/FIXED_POINT.md), held to issue 6's
+    # budget of 25,000 instructions per tick (status ok and J damped). Measured: max 23,240 and
+    # 24,600, 5.2x fewer than selftest_m3's software float.
+    wam_m3_selftest(selftest_m3_fixed FIXED 22 BUDGET 25000)
   else()
-    message(STATUS "WAM_GOLDEN_HEADER not set: the Cortex-M3 self-test image is not built")
+    # Cortex-M0+: no 32x32->64 multiply, so every fixed-point product calls libgcc's
+    # __aeabi_lmul, and the 64-bit sums are inlined C++ rather than the M3's four instructions.
+    # Instructions per tick are reported, not budgeted; flash and stack are budgeted above the
+    # M3's: the fixed-point image measured 175,264 B of flash and a 3,440 B tick stack (8 low
+    # registers spill more).
+    wam_m3_selftest(selftest_m0plus)
+    wam_m3_selftest(selftest_m0plus_fixed FIXED 22 FLASH_BUDGET 196608 TICK_STACK_BUDGET 4096)
   endif()
 endif()
 

@@ -36,7 +36,8 @@ constexpr double kExpectedInstructionsPerCount = 1e9 / 25e6;  // QEMU's mps2 SYS
 std::uint32_t time_loop(std::uint32_t iterations) {
   const std::uint32_t t0 = wam::board::systick::Now{}();
   std::uint32_t n = iterations;
-  asm volatile("1:\n\tsubs %0, %0, #1\n\tbne 1b" : "+r"(n) : : "cc");
+  // Unified syntax: GCC assembles Thumb-1 (ARMv6-M) inline asm in divided syntax otherwise.
+  asm volatile(".syntax unified\n1:\n\tsubs %0, %0, #1\n\tbne 1b" : "+r"(n) : : "cc");
   const std::uint32_t t1 = wam::board::systick::Now{}();
   return wam::board::systick::Elapsed{}(t0, t1);
 }
