@@ -62,16 +62,22 @@ if(WAM_BUILD_TESTS)
   add_subdirectory(sim)
   add_subdirectory(can)
 
-  # The core installs and exports: a separate CMake project finds it with find_package(wam)
-  # and links wam::core.
+  # The core installs and exports: this build's core, installed as the README says, is found by
+  # a separate CMake project with find_package(wam) and links as wam::core.
   add_test(NAME install_and_consume
     COMMAND ${CMAKE_COMMAND}
+      -DBUILD_DIR=${PROJECT_BINARY_DIR}
       -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
       -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_check
       -DGENERATOR=${CMAKE_GENERATOR}
+      -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+      -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
+      "-DCXX_FLAGS=${CMAKE_CXX_FLAGS}"
+      "-DLINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}"
       -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check_install.cmake)
-  # It configures and builds the project afresh: minutes under load (CI ran it for 300 s under ASan).
-  set_tests_properties(install_and_consume PROPERTIES LABELS "packaging" TIMEOUT 1200)
+  # One translation unit to build (it configured and built the whole project afresh until
+  # December 2026: 314 s of the release ctest's 316 s).
+  set_tests_properties(install_and_consume PROPERTIES LABELS "packaging" TIMEOUT 600)
 endif()
 
 if(WAM_BUILD_BENCH)

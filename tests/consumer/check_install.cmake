@@ -1,5 +1,14 @@
-# Installs the project into a scratch prefix, then configures, builds and runs a separate
-# project that consumes it through find_package(wam) and wam::core. Any failure is fatal.
+# Installs this build of the core, as the README tells a user to (cmake --install <build dir>
+# --prefix P), into a scratch prefix; then configures, builds and runs a separate project that
+# consumes it through find_package(wam) and wam::core, with the same compiler and flags as this
+# build (an ASan + UBSan core needs an ASan + UBSan consumer). Any failure is fatal.
+#   cmake -DBUILD_DIR=... -DWORK_DIR=... -DSOURCE_DIR=... -DGENERATOR=... -DCXX_COMPILER=...
+#         [-DBUILD_TYPE=...] [-DCXX_FLAGS=...] [-DLINKER_FLAGS=...] -P check_install.cmake
+foreach(v BUILD_DIR WORK_DIR SOURCE_DIR GENERATOR CXX_COMPILER)
+  if(NOT DEFINED ${v})
+    message(FATAL_ERROR "check_install.cmake: -D${v}=... is required")
+  endif()
+endforeach()
 file(REMOVE_RECURSE ${WORK_DIR})
 set(prefix ${WORK_DIR}/prefix)
 function(run)
@@ -8,12 +17,15 @@ function(run)
     message(FATAL_ERROR "failed (${rc}): ${ARGV}\n${out}\n${err}")
   endif()
 endfunction()
-run(${CMAKE_COMMAND} -S ${SOURCE_DIR} -B ${WORK_DIR}/core -G ${GENERATOR}
-    -DCMAKE_BUILD_TYPE=Release -DWAM_BUILD_TESTS=OFF -DWAM_BUILD_BENCH=OFF -DCMAKE_INSTALL_PREFIX=${prefix})
-run(${CMAKE_COMMAND} --build ${WORK_DIR}/core -j2)
-run(${CMAKE_COMMAND} --install ${WORK_DIR}/core)
+run(${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${prefix})
+foreach(f include/wam/core/hybrid_controller.h lib/cmake/wam/wamConfig.cmake lib/cmake/wam/wamConfigVersion.cmake)
+  if(NOT EXISTS ${prefix}/${f})
+    message(FATAL_ERROR "the install has no ${f}")
+  endif()
+endforeach()
 run(${CMAKE_COMMAND} -S ${SOURCE_DIR}/tests/consumer -B ${WORK_DIR}/consumer -G ${GENERATOR}
-    -DCMAKE_PREFIX_PATH=${prefix})
+    -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_CXX_COMPILER=${CXX_COMPILER} -DCMAKE_BUILD_TYPE=${BUILD_TYPE}
+    "-DCMAKE_CXX_FLAGS=${CXX_FLAGS}" "-DCMAKE_EXE_LINKER_FLAGS=${LINKER_FLAGS}")
 run(${CMAKE_COMMAND} --build ${WORK_DIR}/consumer -j2)
 run(${WORK_DIR}/consumer/consumer)
 message(STATUS "installed core consumed by a separate project: ok")
