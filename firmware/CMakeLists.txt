@@ -17,8 +17,10 @@ wam_warnings(wam_core)
 
 # The same instantiations without exceptions or RTTI, as the MCU image is built: the core must
 # compile that way (nothing links this object; building it is the check). Cross builds are
-# built that way throughout, so they skip it.
-if(NOT CMAKE_CROSSCOMPILING)
+# built that way throughout, so they skip it; so does the asan preset, whose flags do not change
+# the answer (it cost 300 s of compiler time there, as December 2026's CI timing showed).
+option(WAM_CHECK_NOEXCEPT "Compile the core once more with -fno-exceptions -fno-rtti (a host check)" ON)
+if(NOT CMAKE_CROSSCOMPILING AND WAM_CHECK_NOEXCEPT)
   add_library(wam_core_noexcept_check OBJECT src/instantiate.cpp src/instantiate_can.cpp)
   target_link_libraries(wam_core_noexcept_check PRIVATE Eigen3::Eigen)
   target_include_directories(wam_core_noexcept_check PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
