@@ -5,6 +5,10 @@
 //  3. the malloc family wrapped at link time (-Wl,--wrap=malloc,..., see CMakeLists.txt): every
 //     call this executable's code makes, which includes all of the inlined core.
 // Each counter is first shown to count (a test that allocates on purpose), so a zero means zero.
+// This file compiles its own copy of the core (with the counting eigen_assert below), not the one
+// wam_core instantiates (hybrid_controller.h).
+#define WAM_CORE_IMPLICIT_INSTANTIATION
+
 #include <atomic>
 #include <cstddef>
 #include <cstdlib>

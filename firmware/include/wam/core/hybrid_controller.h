@@ -146,81 +146,13 @@ class HybridController {
   bool has_contact() const { return has_contact_; }
   const PlaneContact<S>& plane() const { return plane_; }
 
-  TickOutput<S> tick(const TickInput<S>& in) {
-    TickOutput<S> out;
-    const std::uint32_t range_events = ScalarMath<S>::range_events();
-    Status faults = config_status_ | contact_status_;
-    if (!all_finite(in.q) || !all_finite(in.dq) || !all_finite(in.qd) || !all_finite(in.dqd) ||
-        !all_finite(in.ddqd) || !all_finite(in.wrench_measured) || !all_finite(in.wrench_desired))
-      faults |= Status::kNonFiniteInput;
-    if (all_finite(in.q) && ((in.q.array() < model_.q_min.array()).any() || (in.q.array() > model_.q_max.array()).any()))
-      faults |= Status::kJointLimit;
-    if (is_fault(faults)) return safe(in, faults);
-
-    const ControlTerms<S, Q> m = update_control_terms(model_, in.q, in.dq, model_.gravity);
-    const PinvResult<S, Q> pinv = damped_pinv<S, Q>(m.J, cfg_.pinv);
-    out.jacobian_min_eig = pinv.min_eig_bound;
-    out.damping_sq = pinv.damping_sq;
-    if (pinv.singular) return safe(in, Status::kJacobianSingular, out);
-    if (pinv.damped) out.status |= Status::kJacobianDamped;
-
-    VecQ tau;
-    if (!has_contact_) {
-      // Free motion: Eq. 37 with Ωmj = I and no contact force.
-      const VecQ a = in.ddqd + cfg_.kv.cwiseProduct(in.dqd - in.dq) + cfg_.kp.cwiseProduct(in.qd - in.q);
-      tau = m.H * a + m.C;
-    } else {
-      const JointContact<S, Q, 1> jc = joint_contact<S, Q, 1>(m.J, plane_.frames.N);
-      out.contact_rank = jc.rank;
-      if (jc.rank == 0) return safe(in, Status::kContactUnreachable, out);
-      // rank 1 of m = 1: Nj = Jᵀ N, not reduced
-      out.decomposition_defect =
-          kinematic_decomposition_defect_from_jtn<S, Q, 1>(Vec<S, Q>(jc.Nj.col(0)), pinv.pinv, plane_.frames.Tp);
-      const VecQ tau_fd = m.J.transpose() * in.wrench_desired;  // Jᵀ f̂cd
-      if (cfg_.law == ControlLaw::kOpenLoop) {
-        tau = m.H * in.ddqd + m.C + tau_fd;  // Eq. 32
-      } else {
-        // Ωmj Kv (q̇d − q̇) + Ωmj Kp (qd − q) = Ωmj (Kv ėm + Kp em): one projection.
-        const VecQ u = cfg_.kv.cwiseProduct(in.dqd - in.dq) + cfg_.kp.cwiseProduct(in.qd - in.q);
-        const VecQ a = in.ddqd + ((cfg_.projector == MotionProjector::kShenHueper)
-                                      ? omega_mj_times<S, Q>(m.J, pinv.pinv, omega_mo_, u)  // Eq. 44
-                                      : VecQ(omega_mj_fisher<S, Q>(m.J, omega_mo_) * u));   // Eq. 48
-        // Force integral: candidate ∫ Jᵀ (f̂cd − f̂c) dt, clamped so |Ki ∫| ≤ limit (anti-windup).
-        VecQ z = force_integral_ + cfg_.period_s * (m.J.transpose() * (in.wrench_desired - in.wrench_measured));
-        for (int i = 0; i < Q; ++i) {
-          const S bound = integral_bound_(i);
-          if (z(i) > bound) { z(i) = bound; out.status |= Status::kIntegratorClamped; }
-          if (z(i) < -bound) { z(i) = -bound; out.status |= Status::kIntegratorClamped; }
-        }
-        tau = m.H * a + tau_fd + omega_fj_times<S, Q>(m.J, pinv.pinv, omega_fo_, cfg_.ki.cwiseProduct(z)) +
-              m.C;  // Eq. 37, with Ωfj of Eq. 46
-        if (saturates(tau)) out.status |= Status::kIntegratorClamped;  // conditional integration
-        else force_integral_ = z;
-      }
-    }
-    if (!all_finite(tau) || ScalarMath<S>::range_events() != range_events)
-      return safe(in, Status::kNumericalFault, out);  // defence in depth
-    out.tau = saturate(tau, out.status);
-    return out;
-  }
+  // One control tick (the law of the header comment). Defined below the class, out of line: it is
+  // compiled once per scalar in wam_core (see the end of this file).
+  TickOutput<S> tick(const TickInput<S>& in);
 
   // The safe torque of the header comment, for the given state (also used by callers that must
   // command something before the first valid tick).
-  VecQ safe_torque(const VecQ& q, const VecQ& dq) const {
-    VecQ tau = VecQ::Zero();
-    if (all_finite(q)) {
-      const ForwardKinematics<S, Q> fk = forward_kinematics(model_, q);
-      tau = gravity_torque(model_, fk, link_inertias_world(model_, fk), model_.gravity);
-    }
-    if (all_finite(dq)) {
-      for (int i = 0; i < Q; ++i) {
-        const S d = cfg_.safe_damping_nms(i);
-        if (isfinite_<S>(d) && d > S(0)) tau(i) -= d * dq(i);
-      }
-    }
-    Status ignored = Status::kOk;
-    return saturate(tau, ignored);
-  }
+  VecQ safe_torque(const VecQ& q, const VecQ& dq) const;
 
  private:
   static Status validate(const HybridConfig<S>& c) {
@@ -276,5 +208,92 @@ class HybridController {
   VecQ force_integral_ = VecQ::Zero();
   VecQ integral_bound_ = VecQ::Zero();  // limit / Ki (configure)
 };
+
+template <typename S>
+TickOutput<S> HybridController<S>::tick(const TickInput<S>& in) {
+  TickOutput<S> out;
+  const std::uint32_t range_events = ScalarMath<S>::range_events();
+  Status faults = config_status_ | contact_status_;
+  if (!all_finite(in.q) || !all_finite(in.dq) || !all_finite(in.qd) || !all_finite(in.dqd) ||
+      !all_finite(in.ddqd) || !all_finite(in.wrench_measured) || !all_finite(in.wrench_desired))
+    faults |= Status::kNonFiniteInput;
+  if (all_finite(in.q) && ((in.q.array() < model_.q_min.array()).any() || (in.q.array() > model_.q_max.array()).any()))
+    faults |= Status::kJointLimit;
+  if (is_fault(faults)) return safe(in, faults);
+
+  const ControlTerms<S, Q> m = update_control_terms(model_, in.q, in.dq, model_.gravity);
+  const PinvResult<S, Q> pinv = damped_pinv<S, Q>(m.J, cfg_.pinv);
+  out.jacobian_min_eig = pinv.min_eig_bound;
+  out.damping_sq = pinv.damping_sq;
+  if (pinv.singular) return safe(in, Status::kJacobianSingular, out);
+  if (pinv.damped) out.status |= Status::kJacobianDamped;
+
+  VecQ tau;
+  if (!has_contact_) {
+    // Free motion: Eq. 37 with Ωmj = I and no contact force.
+    const VecQ a = in.ddqd + cfg_.kv.cwiseProduct(in.dqd - in.dq) + cfg_.kp.cwiseProduct(in.qd - in.q);
+    tau = m.H * a + m.C;
+  } else {
+    const JointContact<S, Q, 1> jc = joint_contact<S, Q, 1>(m.J, plane_.frames.N);
+    out.contact_rank = jc.rank;
+    if (jc.rank == 0) return safe(in, Status::kContactUnreachable, out);
+    // rank 1 of m = 1: Nj = Jᵀ N, not reduced
+    out.decomposition_defect =
+        kinematic_decomposition_defect_from_jtn<S, Q, 1>(Vec<S, Q>(jc.Nj.col(0)), pinv.pinv, plane_.frames.Tp);
+    const VecQ tau_fd = m.J.transpose() * in.wrench_desired;  // Jᵀ f̂cd
+    if (cfg_.law == ControlLaw::kOpenLoop) {
+      tau = m.H * in.ddqd + m.C + tau_fd;  // Eq. 32
+    } else {
+      // Ωmj Kv (q̇d − q̇) + Ωmj Kp (qd − q) = Ωmj (Kv ėm + Kp em): one projection.
+      const VecQ u = cfg_.kv.cwiseProduct(in.dqd - in.dq) + cfg_.kp.cwiseProduct(in.qd - in.q);
+      const VecQ a = in.ddqd + ((cfg_.projector == MotionProjector::kShenHueper)
+                                    ? omega_mj_times<S, Q>(m.J, pinv.pinv, omega_mo_, u)  // Eq. 44
+                                    : VecQ(omega_mj_fisher<S, Q>(m.J, omega_mo_) * u));   // Eq. 48
+      // Force integral: candidate ∫ Jᵀ (f̂cd − f̂c) dt, clamped so |Ki ∫| ≤ limit (anti-windup).
+      VecQ z = force_integral_ + cfg_.period_s * (m.J.transpose() * (in.wrench_desired - in.wrench_measured));
+      for (int i = 0; i < Q; ++i) {
+        const S bound = integral_bound_(i);
+        if (z(i) > bound) { z(i) = bound; out.status |= Status::kIntegratorClamped; }
+        if (z(i) < -bound) { z(i) = -bound; out.status |= Status::kIntegratorClamped; }
+      }
+      tau = m.H * a + tau_fd + omega_fj_times<S, Q>(m.J, pinv.pinv, omega_fo_, cfg_.ki.cwiseProduct(z)) +
+            m.C;  // Eq. 37, with Ωfj of Eq. 46
+      if (saturates(tau)) out.status |= Status::kIntegratorClamped;  // conditional integration
+      else force_integral_ = z;
+    }
+  }
+  if (!all_finite(tau) || ScalarMath<S>::range_events() != range_events)
+    return safe(in, Status::kNumericalFault, out);  // defence in depth
+  out.tau = saturate(tau, out.status);
+  return out;
+}
+
+template <typename S>
+typename HybridController<S>::VecQ HybridController<S>::safe_torque(const VecQ& q, const VecQ& dq) const {
+  VecQ tau = VecQ::Zero();
+  if (all_finite(q)) {
+    const ForwardKinematics<S, Q> fk = forward_kinematics(model_, q);
+    tau = gravity_torque(model_, fk, link_inertias_world(model_, fk), model_.gravity);
+  }
+  if (all_finite(dq)) {
+    for (int i = 0; i < Q; ++i) {
+      const S d = cfg_.safe_damping_nms(i);
+      if (isfinite_<S>(d) && d > S(0)) tau(i) -= d * dq(i);
+    }
+  }
+  Status ignored = Status::kOk;
+  return saturate(tau, ignored);
+}
+
+// Compiled once: wam_core instantiates the controller for double and float
+// (firmware/src/instantiate.cpp; wam::FixedCore in fixed_controller.h), and every other
+// translation unit calls that code instead of compiling the tick again (a tick costs 30 s of
+// compiler time at -O2, 90 s under ASan + UBSan, and a dozen translation units use it). A
+// translation unit that must compile its own copy (test_no_alloc counts Eigen's asserts inside
+// the tick) defines WAM_CORE_IMPLICIT_INSTANTIATION before including the core.
+#ifndef WAM_CORE_IMPLICIT_INSTANTIATION
+extern template class HybridController<double>;
+extern template class HybridController<float>;
+#endif
 
 }  // namespace wam
