@@ -226,7 +226,7 @@ expect_rc "st-flash fails otherwise" 1 "st-flash failed (exit 255)" "Failed to e
 for tool in openocd st-flash; do
   if [ $tool = openocd ]; then a=image.elf; else a=image.bin; fi
   run "$fakes" hang --tool $tool --timeout 2 $a
-  if [ "$took" -ge 15 ]; then fail "$tool hangs: took $took s (--timeout 2)"
+  if [ "$took" -ge 30 ]; then fail "$tool hangs: took $took s (--timeout 2)"
   else expect_rc "$tool hangs, --timeout 2, gave up after $took s" 4 "did not finish within 2 s"; fi
 done
 

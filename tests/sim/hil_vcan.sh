@@ -81,17 +81,28 @@ lines=$(wc -l <"$log")
 # start-up frames are in the log too; the counts cover the ticks only
 [ "$lines" -ge "$frames" ] || bad "bus.log has $lines lines for $frames frames"
 if command -v canplayer >/dev/null && command -v candump >/dev/null; then
+  # Independent of how fast the machine is: candump's socket buffer holds the whole log (2 KiB a
+  # frame, far more than a CAN frame's socket buffer takes, and at least 8 MiB; -r asks for it
+  # with SO_RCVBUFFORCE, which root gets), so canplayer replays as fast as it can (-t) and
+  # candump may read everything after the fact. -d reports drops, should any happen.
   # candump ends by itself after as many frames as the log holds (-n), so that its output is
   # complete; timeout(1) guards against frames that never come.
-  timeout 300 candump -L -n "$lines" "$replay" >"$work/replayed.log" &
+  rcvbuf=$((lines * 2048))
+  [ "$rcvbuf" -ge 8388608 ] || rcvbuf=8388608
+  timeout 300 candump -L -d -r "$rcvbuf" -n "$lines" "$replay" >"$work/replay.out" 2>"$work/replay.err" &
   dump_pid=$!
-  sleep 1
-  # With the log's own timing: played back as fast as possible (-t), bursts overflow candump's
-  # socket buffer and frames are lost on the receiving side.
-  canplayer -I "$log" "$replay=$iface" || bad "canplayer refused the log"
-  wait $dump_pid
+  # canplayer starts once candump's socket is bound (the kernel lists it as a receiver on the
+  # replay interface), not after a guessed sleep.
+  i=0
+  while ! grep -q " $replay " /proc/net/can/rcvlist_all 2>/dev/null && [ $i -lt 300 ]; do sleep 0.1; i=$((i + 1)); done
+  [ $i -lt 300 ] || bad "candump did not bind to $replay within 30 s ($(cat "$work/replay.err"))"
+  canplayer -t -I "$log" "$replay=$iface" || bad "canplayer refused the log"
+  wait $dump_pid || bad "candump exit $? ($(cat "$work/replay.err"))"
+  grep -v '^DROPCOUNT' "$work/replay.out" >"$work/replayed.log"
+  grep '^DROPCOUNT' "$work/replay.out" && bad "candump's socket dropped frames"
+  grep -q "adjusted" "$work/replay.err" && bad "candump did not get its receive buffer: $(cat "$work/replay.err")"
   got=$(wc -l <"$work/replayed.log")
-  [ "$got" -eq "$lines" ] || bad "canplayer replayed $got of $lines frames"
+  [ "$got" -eq "$lines" ] || { bad "canplayer replayed $got of $lines frames"; ip -s link show "$replay"; }
   cut -d' ' -f3 "$log" >"$work/a.txt"
   cut -d' ' -f3 "$work/replayed.log" >"$work/b.txt"
   cmp -s "$work/a.txt" "$work/b.txt" || bad "the replayed frames differ from the log"

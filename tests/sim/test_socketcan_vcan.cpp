@@ -80,7 +80,9 @@ TEST_F(Vcan, ReceiveHonoursItsTimeout) {
   EXPECT_EQ(a->receive(g, 20000), CanStatus::kTimeout);
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_GE(ms, 19.0);
-  EXPECT_LT(ms, 500.0);
+  // Not a speed test: on a loaded machine under emulation the wake-up may come late. Far below
+  // 20 s, though, which is what 20000 taken as milliseconds would wait.
+  EXPECT_LT(ms, 5000.0);
 }
 
 TEST_F(Vcan, ADownInterfaceIsReported) {
@@ -133,9 +135,12 @@ TEST_F(Vcan, BusMasterDrivesTheVirtualWamOverVcan) {
     if (out.ran) worst = std::max(worst, (s.qd - out.q).cwiseAbs().maxCoeff());
   }
   master.shutdown();
-  std::this_thread::sleep_for(std::chrono::milliseconds(20));
   stop = true;
   pucks.join();
+  // What shutdown() sent and the puck thread had not read yet (a loaded machine may not have
+  // run it since): read here, now that this thread is the only one touching the virtual WAM.
+  for (int i = 0; i < 5000 && wam.motor_mode(1) != can::MotorMode::kIdle; ++i)
+    if (wam.poll() == 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
   ASSERT_TRUE(rep.ok()) << app::startup_step_name(rep.failed_step) << " node " << int(rep.node);
   const auto& c = master.counters();
   std::printf("[ measured ] over %s: %d ticks, %ld complete, %ld held, max joint error %.3e rad, "
