@@ -192,6 +192,66 @@ TEST(BusMaster, StartupSaysWhatIsMissing) {
   }
 }
 
+// In front of an endpoint: refuses the first GET STAT to every third id with kQueueFull (a
+// controller whose TX mailboxes are full), or every send with `always_full`, and counts the
+// receives that timed out (on a real bus, each costs the whole reply timeout).
+class BusyController final : public can::CanTransport {
+ public:
+  explicit BusyController(can::CanTransport& inner, bool always_full = false) : inner_(inner), always_full_(always_full) {}
+  can::CanStatus send(const can::CanFrame& f) override {
+    ++sends;
+    if (always_full_) return can::CanStatus::kQueueFull;
+    const can::IdFields id = can::decode_id(f.id);
+    const bool get_stat = !id.is_group && f.dlc == 1 && f.data[0] == 5;
+    if (get_stat && id.receiver_or_group % 3 == 0 && !(refused_ & (1u << id.receiver_or_group))) {
+      refused_ |= 1u << id.receiver_or_group;
+      ++refusals;
+      return can::CanStatus::kQueueFull;
+    }
+    return inner_.send(f);
+  }
+  can::CanStatus receive(can::CanFrame& f, std::uint32_t timeout_us) override {
+    ++receives;
+    const can::CanStatus st = inner_.receive(f, timeout_us);
+    if (st == can::CanStatus::kTimeout) (timeout_us >= app::BusMasterConfig{}.reply_timeout_us ? timeouts : short_timeouts)++;
+    return st;
+  }
+  int sends = 0, receives = 0, timeouts = 0, short_timeouts = 0, refusals = 0;
+
+ private:
+  can::CanTransport& inner_;
+  bool always_full_;
+  std::uint32_t refused_ = 0;
+};
+
+TEST(BusMaster, EnumerationWaitsOneReplyTimeoutNotOnePerAbsentId) {
+  Rig r;
+  BusyController busy(r.host);
+  WamBusMaster<double> master(busy, r.ctl, {});
+  const app::StartupReport rep = master.startup();
+  ASSERT_TRUE(rep.ok()) << app::startup_step_name(rep.failed_step) << " node " << int(rep.node);
+  EXPECT_EQ(rep.found_mask, (1u << 1) | (1u << 2) | (1u << 3) | (1u << 4) | (1u << 8) | (1u << 10));
+  EXPECT_EQ(busy.refusals, 10);  // ids 3, 6, ..., 30: each asked again once the queue took it
+  // 25 of the 31 ids are absent; asked one at a time, each would have cost a reply timeout. All
+  // asked at once, the start-up waits out one (after the last request) and no other; a full
+  // queue is waited out in a frame's time.
+  EXPECT_EQ(busy.timeouts, 1);
+  EXPECT_LE(busy.short_timeouts, busy.refusals);
+  EXPECT_EQ(master.counters().unexpected_frames, 0);
+}
+
+TEST(BusMaster, EnumerationOnAControllerThatNeverSendsEndsAndSaysSo) {
+  Rig r;
+  BusyController busy(r.host, /*always_full=*/true);
+  WamBusMaster<double> master(busy, r.ctl, {});
+  const app::StartupReport rep = master.startup();
+  EXPECT_EQ(rep.failed_step, StartupStep::kEnumerate);
+  EXPECT_EQ(rep.found_mask, 0u);
+  EXPECT_EQ(rep.node, 1);
+  EXPECT_LE(busy.receives, 64);  // bounded waits, not a hang
+  EXPECT_EQ(master.state(), WamBusMaster<double>::State::kStopped);
+}
+
 TEST(BusMaster, CandumpLogOfATickParsesBack) {
   Rig r;
   ASSERT_TRUE(r.master->startup().ok());

@@ -3,7 +3,8 @@
 // control core; no heap, no exceptions, no OS.
 //
 // Start-up (spec §4, as libbarrett does it):
-//   1. enumerate: GET STAT to every id 1..31, one at a time, wait for an answer;
+//   1. enumerate: GET STAT to every id 1..31, pipelined (all requests out, then the answers, one
+//      reply timeout in all: enumerate());
 //   2. wake each motor puck found (SET STAT = 2), then poll STAT until it reads 2 (ready);
 //   3. read VERS, ROLE, CTS, IPNM, PIDX of each puck (the property ids by VERS), check ROLE
 //      is a motor puck and PIDX = its id, configure the unit conversion from CTS and IPNM;
@@ -103,10 +104,7 @@ class WamBusMaster {
   StartupReport startup() {
     StartupReport r;
     // 1. Enumerate.
-    for (std::uint8_t id = 1; id <= can::node::kMax; ++id) {
-      std::int32_t v = 0;
-      if (get_property(id, kStatId, v) == can::ProtocolStatus::kOk) r.found_mask |= 1u << id;
-    }
+    r.found_mask = enumerate();
     const std::uint8_t required[] = {can::node::kPuck1, can::node::kPuck2, can::node::kPuck3, can::node::kPuck4};
     for (std::uint8_t id : required)
       if (!(r.found_mask & (1u << id))) return fail(r, StartupStep::kEnumerate, id, can::ProtocolStatus::kOk);
@@ -260,6 +258,9 @@ class WamBusMaster {
  private:
   static constexpr std::uint8_t kStatId = 5;  // STAT is 5 in every table (spec §4)
   static constexpr int kMaxFramesPerWait = 64;
+  static constexpr int kMaxEnumerateStalls = 16;  // waits for a TX queue that does not drain
+  // One 8-byte frame at 1 Mbit/s is at most 135 bits: a TX mailbox frees within 200 µs.
+  static constexpr std::uint32_t kTxRetryUs = 200;
 
   StartupReport fail(StartupReport r, StartupStep step, std::uint8_t node, can::ProtocolStatus st) {
     r.failed_step = step;
@@ -313,6 +314,54 @@ class WamBusMaster {
       have = 1u;
     });
     return have ? result : can::ProtocolStatus::kUnexpectedSender;
+  }
+
+  // GET STAT to every id 1..kMax, pipelined: the requests go out as fast as the transport takes
+  // them (a full TX queue is waited out by receiving), the replies are gathered as they come, and
+  // the search ends one reply timeout after the last request went out with nothing more to
+  // hear. One timeout in all rather than one per absent id (26 of 31 on a WAM): with the long
+  // timeouts of a loaded emulator, 26 × 2 s. Returns the ids that answered, as a bit mask.
+  std::uint32_t enumerate() {
+    std::uint32_t found = 0;
+    std::uint8_t next = 1;
+    int stalls = 0;  // waits with nothing received and nothing more sent
+    // Bounded: every pass sends a request, hears a frame or counts a stall, and each kind is
+    // finite (kMax requests; kMaxFramesPerWait frames per id; kMaxEnumerateStalls stalls).
+    for (int pass = 0; pass < (can::node::kMax + 1) * (kMaxFramesPerWait + 1) + kMaxEnumerateStalls; ++pass) {
+      bool sent_one = false;
+      while (next <= can::node::kMax) {
+        const can::CanStatus st = bus_.send(can::encode_get(can::make_id(can::node::kHost, next, false), kStatId).value);
+        if (st == can::CanStatus::kQueueFull) break;  // the controller is busy: hear replies meanwhile
+        if (st == can::CanStatus::kOk) ++counters_.frames_sent;
+        else ++counters_.send_failures;               // that id goes unasked; enumeration goes on
+        ++next;
+        sent_one = true;
+      }
+      // While requests wait for the TX queue, listen only as long as a mailbox takes to free.
+      const std::uint32_t wait_us =
+          next > can::node::kMax ? cfg_.reply_timeout_us
+                                 : (cfg_.reply_timeout_us < kTxRetryUs ? cfg_.reply_timeout_us : kTxRetryUs);
+      can::CanFrame f;
+      const can::CanStatus st = bus_.receive(f, wait_us);
+      if (st == can::CanStatus::kTimeout) {
+        if (next > can::node::kMax) break;  // everything asked, and a whole timeout of silence
+        if (!sent_one && ++stalls >= kMaxEnumerateStalls) break;  // the queue never drains
+        continue;
+      }
+      if (st != can::CanStatus::kOk) {
+        ++counters_.malformed_frames;  // error frames and backend failures
+        continue;
+      }
+      ++counters_.frames_received;
+      const auto rep = can::decode_property_reply_raw(f);
+      if (!rep.ok() || rep.value.property_id != kStatId || rep.value.sender > can::node::kMax ||
+          rep.value.sender >= next || (found & (1u << rep.value.sender))) {
+        count_unexpected();  // not a STAT reply to a request of ours, or a second one
+        continue;
+      }
+      found |= 1u << rep.value.sender;
+    }
+    return found;
   }
 
   bool set_group(std::uint8_t group, std::uint8_t property_id, std::int32_t value) {
