@@ -1,9 +1,9 @@
 # The hardware-independent control core: headers under include/wam/core, templated on the
-# scalar, plus one translation unit that instantiates them for double and float with Eigen's
-# heap disabled. No include path to board/, host_sim/ or any OS header.
+# scalar, plus the translation units that instantiate them for double and float (one each) with
+# Eigen's heap disabled. No include path to board/, host_sim/ or any OS header.
 include(GNUInstallDirs)
 
-add_library(wam_core STATIC src/instantiate.cpp src/instantiate_can.cpp)
+add_library(wam_core STATIC src/instantiate_double.cpp src/instantiate_float.cpp src/instantiate_can.cpp)
 add_library(wam::core ALIAS wam_core)
 target_include_directories(wam_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
@@ -21,7 +21,7 @@ wam_warnings(wam_core)
 # the answer (it cost 300 s of compiler time there, as December 2026's CI timing showed).
 option(WAM_CHECK_NOEXCEPT "Compile the core once more with -fno-exceptions -fno-rtti (a host check)" ON)
 if(NOT CMAKE_CROSSCOMPILING AND WAM_CHECK_NOEXCEPT)
-  add_library(wam_core_noexcept_check OBJECT src/instantiate.cpp src/instantiate_can.cpp)
+  add_library(wam_core_noexcept_check OBJECT src/instantiate_double.cpp src/instantiate_float.cpp src/instantiate_can.cpp)
   target_link_libraries(wam_core_noexcept_check PRIVATE Eigen3::Eigen)
   target_include_directories(wam_core_noexcept_check PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
   target_compile_definitions(wam_core_noexcept_check PRIVATE EIGEN_NO_MALLOC)

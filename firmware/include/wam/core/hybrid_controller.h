@@ -286,11 +286,12 @@ typename HybridController<S>::VecQ HybridController<S>::safe_torque(const VecQ& 
 }
 
 // Compiled once: wam_core instantiates the controller for double and float
-// (firmware/src/instantiate.cpp; wam::FixedCore in fixed_controller.h), and every other
-// translation unit calls that code instead of compiling the tick again (a tick costs 30 s of
-// compiler time at -O2, 90 s under ASan + UBSan, and a dozen translation units use it). A
-// translation unit that must compile its own copy (test_no_alloc counts Eigen's asserts inside
-// the tick) defines WAM_CORE_IMPLICIT_INSTANTIATION before including the core.
+// (firmware/src/instantiate_double.cpp, instantiate_float.cpp), and every other translation unit
+// calls that code instead of compiling the tick again (a tick took 30 s of compiler time at -O2
+// and 90 s under ASan + UBSan, December 2026, and a dozen translation units use it). The
+// fixed-point controller is instantiated where it is used (the simulator, its test, the M3/M0+
+// self-tests). A translation unit that must compile its own copy (test_no_alloc counts Eigen's
+// asserts inside the tick) defines WAM_CORE_IMPLICIT_INSTANTIATION before including the core.
 #ifndef WAM_CORE_IMPLICIT_INSTANTIATION
 extern template class HybridController<double>;
 extern template class HybridController<float>;
