@@ -16,9 +16,10 @@ set_target_properties(wam_core PROPERTIES EXPORT_NAME core)
 wam_warnings(wam_core)
 
 # The same instantiations without exceptions or RTTI, as the MCU image is built: the core must
-# compile that way (nothing links this object; building it is the check). Cross builds are
-# built that way throughout, so they skip it; so does the asan preset, whose flags do not change
-# the answer (it cost 300 s of compiler time there, as December 2026's CI timing showed).
+# compile that way (nothing links this object; building it is the check), for a host-only
+# developer. Cross builds are built that way throughout, so they skip it, and so do the presets
+# CI runs beside them (release, asan): the four MCU presets compile the same files with
+# -fno-exceptions -fno-rtti, and the host copy cost 106 s of compiler time (297 s under ASan).
 option(WAM_CHECK_NOEXCEPT "Compile the core once more with -fno-exceptions -fno-rtti (a host check)" ON)
 if(NOT CMAKE_CROSSCOMPILING AND WAM_CHECK_NOEXCEPT)
   add_library(wam_core_noexcept_check OBJECT src/instantiate_double.cpp src/instantiate_float.cpp src/instantiate_can.cpp)

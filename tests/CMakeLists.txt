@@ -77,7 +77,7 @@ if(WAM_BUILD_TESTS)
       -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check_install.cmake)
   # One translation unit to build (it configured and built the whole project afresh until
   # December 2026: 314 s of the release ctest's 316 s).
-  set_tests_properties(install_and_consume PROPERTIES LABELS "packaging" TIMEOUT 600)
+  set_tests_properties(install_and_consume PROPERTIES LABELS "packaging" TIMEOUT 600 COST 6)
 endif()
 
 if(WAM_BUILD_BENCH)

@@ -9,7 +9,7 @@ target_link_libraries(test_cli PRIVATE wam::sim)
 
 add_test(NAME wam_sim_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/wam_sim_cli.sh $<TARGET_FILE:wam-sim>
   ${CMAKE_CURRENT_BINARY_DIR}/wam_sim_cli)
-set_tests_properties(wam_sim_cli PROPERTIES LABELS "sim;cli" TIMEOUT 300)
+set_tests_properties(wam_sim_cli PROPERTIES LABELS "sim;cli" TIMEOUT 300 COST 7)
 wam_test(test_closed_loop LABELS sim paper)
 target_link_libraries(test_closed_loop PRIVATE wam::sim)
 
@@ -17,7 +17,7 @@ target_link_libraries(test_closed_loop PRIVATE wam::sim)
 # scripts/setup installs; without it the test fails, it does not skip).
 add_test(NAME plot_sim
   COMMAND bash -c "set -e; rm -rf \"$1\"; \"$0\" --duration 0.3 --out \"$1\" --no-progress --quiet; \"$2\" \"$1\"; for f in joints joint_errors force path; do test -s \"$1/$f.png\"; done" $<TARGET_FILE:wam-sim> ${CMAKE_CURRENT_BINARY_DIR}/plot_sim ${PROJECT_SOURCE_DIR}/scripts/plot-sim)
-set_tests_properties(plot_sim PROPERTIES LABELS "sim;plot" TIMEOUT 300)
+set_tests_properties(plot_sim PROPERTIES LABELS "sim;plot" TIMEOUT 300 COST 5)
 
 wam_test(test_memory_bus LABELS sim can)
 target_link_libraries(test_memory_bus PRIVATE wam::sim)
@@ -38,13 +38,15 @@ target_compile_options(test_socketcan_vcan PRIVATE -Wno-maybe-uninitialized)
 target_include_directories(test_socketcan_vcan PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 add_test(NAME socketcan_vcan COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_vcan.sh $<TARGET_FILE:test_socketcan_vcan>
   ${PROJECT_SOURCE_DIR}/scripts/vm-run)
-set_tests_properties(socketcan_vcan PROPERTIES LABELS "sim;can;socketcan;vcan" TIMEOUT 1000)
+# COST: the longest tests start first, so that a parallel ctest does not end on one of them
+# (ctest has no timings of its own on a fresh clone). In seconds as measured, roughly.
+set_tests_properties(socketcan_vcan PROPERTIES LABELS "sim;can;socketcan;vcan" TIMEOUT 1000 COST 30)
 
 # Host-in-the-loop over SocketCAN, two processes: wam-ctrl drives wam-sim --can over vcan0 (in
 # the VM where the kernel has no vcan), and canplayer replays wam-ctrl's candump log.
 add_test(NAME hil_vcan COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_vcan.sh --script ${CMAKE_CURRENT_SOURCE_DIR}/hil_vcan.sh
   ${PROJECT_SOURCE_DIR}/scripts/vm-run $<TARGET_FILE:wam-sim> $<TARGET_FILE:wam-ctrl>)
-set_tests_properties(hil_vcan PROPERTIES LABELS "sim;can;socketcan;vcan;hil" TIMEOUT 1200)
+set_tests_properties(hil_vcan PROPERTIES LABELS "sim;can;socketcan;vcan;hil" TIMEOUT 1200 COST 80)
 
 # wam-ctrl's run against wam-sim's CAN server, in one process over the in-memory bus.
 wam_test(test_ctrl_app LABELS sim can hil)
