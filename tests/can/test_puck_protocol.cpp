@@ -825,6 +825,35 @@ TEST(PuckUnits, TorqueToPuckByHand) {
   EXPECT_FALSE(c2700.configure(make_wam4_transmission<double>(), u));
 }
 
+// The float conversion rounds in float (no double in the M4F's tick): the same units as
+// rounding the float product in double, halves away from zero, at and around every half.
+TEST(PuckUnits, FloatTorqueRoundingMatchesDoubleRoundingOfTheSameProduct) {
+  PuckConversion<float> cf;
+  PuckUnits u;
+  u.ipnm = {1, 1, 1, 1};  // units = motor torque: the value to round is the input itself
+  Transmission<float, 4> identity;
+  identity.j2mp.setIdentity();
+  identity.m2jp.setIdentity();
+  identity.j2mt.setIdentity();
+  ASSERT_TRUE(cf.configure(identity, u));
+  std::vector<float> xs = {0.5f, -0.5f, 1.5f, -1.5f, 8190.5f, -8190.5f, 8191.49f, 8191.5f, -8191.5f, 0.0f, -0.0f};
+  for (float h : {0.5f, 1.5f, 2.5f, 100.5f, 4095.5f}) {
+    xs.push_back(std::nextafter(h, 0.0f));  // one ulp below a half: rounds down
+    xs.push_back(std::nextafter(h, 1e9f));
+    xs.push_back(-std::nextafter(h, 0.0f));
+  }
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> any(-8300.0f, 8300.0f);
+  for (int i = 0; i < 20000; ++i) xs.push_back(any(rng));
+  for (float x : xs) {
+    const auto r = cf.motor_torque_to_puck(Vec<float, 4>::Constant(x));
+    const double d = x;
+    const int want = d >= 8191.5 ? 8191 : d <= -8191.5 ? -8191 : static_cast<int>(d >= 0 ? d + 0.5 : d - 0.5);
+    ASSERT_EQ(r.units[0], want) << x;
+    EXPECT_EQ(r.saturated != 0, std::fabs(d) >= 8191.5) << x;
+  }
+}
+
 TEST(PuckUnits, TorqueSaturationFlags) {
   const PuckConversion<double> c;
   // τ = (200, 40, −30, 60):

@@ -1,6 +1,7 @@
 #!/bin/sh
 # scripts/stack-depth on hand-made call graphs (GCC's -fcallgraph-info=su format): the deepest
-# path's sum, a budget that fails, recursion, an unannotated indirect call, a dynamic frame.
+# path's sum, a budget that fails, recursion, an unannotated indirect call, a dynamic frame, a
+# forbidden function reachable from a root.
 #   stack_depth_test.sh STACK_DEPTH WORK_DIR
 sd="$1"
 w="$2"
@@ -29,7 +30,14 @@ out=$(python3 "$sd" --root main --indirect "^h$=" "$w/ind" 2>&1) || bad "a null-
 { node main 16; node v 64 dynamic; edge main v; } >"$w/dyn/x.ci"
 out=$(python3 "$sd" --root main "$w/dyn" 2>&1) && bad "a dynamic frame passed"
 echo "$out" | grep -q "dynamic stack frame" || bad "dynamic frame not named: $out"
+# --forbid: memset is reachable from main (through b), not from a; an indirect target counts.
+out=$(python3 "$sd" --root main --forbid "main=^memset$" "$w/ok" 2>&1) && bad "a forbidden leaf reachable passed"
+echo "$out" | grep -q "FORBIDDEN from main: memset <- b <- main" || bad "forbidden chain not named: $out"
+out=$(python3 "$sd" --root main --forbid "a=^memset$" "$w/ok" 2>&1) || bad "a forbid with nothing reachable failed: $out"
+echo "$out" | grep -q "a: nothing matching" || bad "no all-clear for --forbid: $out"
+out=$(python3 "$sd" --root main --indirect "^h$=^t1$" --forbid "main=^t1$" "$w/ind" 2>&1) && bad "a forbidden indirect target passed"
+python3 "$sd" --root main --forbid "main" "$w/ok" >/dev/null 2>&1; [ $? -eq 2 ] || bad "a malformed --forbid is not exit 2"
 python3 "$sd" --root nothere "$w/ok" >/dev/null 2>&1; [ $? -eq 2 ] || bad "an unknown root is not exit 2"
 python3 "$sd" "$w/none" >/dev/null 2>&1; [ $? -eq 2 ] || bad "a missing directory is not exit 2"
-[ $fail -eq 0 ] && echo "stack_depth_test: sums, budgets, recursion, indirect calls and dynamic frames all behave"
+[ $fail -eq 0 ] && echo "stack_depth_test: sums, budgets, recursion, indirect calls, dynamic frames and --forbid all behave"
 exit $fail

@@ -21,6 +21,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <type_traits>
 #include <limits>
 
 #include "wam/can/can_frame.h"
@@ -669,6 +670,15 @@ inline constexpr double kFtForceLsbPerN = 256.0;
 inline constexpr double kFtTorqueLsbPerNm = 4096.0;
 inline constexpr double kFtAccelLsbPerG = 1024.0;
 
+// An integer from a frame in the scalar S: for float (and double) a direct conversion, exact up
+// to 2^24 (a single instruction on the M4F; through double it would be two libgcc calls in the
+// tick); other scalars (fixed point) through double.
+template <typename S>
+S from_count(std::int32_t v) noexcept {
+  if constexpr (std::is_floating_point<S>::value) return static_cast<S>(v);
+  else return sc<S>(static_cast<double>(v));
+}
+
 // The reply in N, N·m or g (by its quantity).
 template <typename S>
 Vec3<S> ft_value(const FtReply& r) {
@@ -676,7 +686,7 @@ Vec3<S> ft_value(const FtReply& r) {
                      : r.quantity == FtQuantity::kTorque ? kFtTorqueLsbPerNm
                                                          : kFtAccelLsbPerG;
   const S scale = sc<S>(1.0 / lsb);  // a power of two: exact in any binary floating type
-  return Vec3<S>(sc<S>(r.raw[0]) * scale, sc<S>(r.raw[1]) * scale, sc<S>(r.raw[2]) * scale);
+  return Vec3<S>(from_count<S>(r.raw[0]) * scale, from_count<S>(r.raw[1]) * scale, from_count<S>(r.raw[2]) * scale);
 }
 
 // =============================================================================================
@@ -761,7 +771,7 @@ class PuckConversion {
 
   Vec<S, N> counts_to_motor_angle(const std::array<std::int32_t, 4>& counts) const {
     Vec<S, N> m;
-    for (int i = 0; i < N; ++i) m(i) = sc<S>(static_cast<double>(counts[static_cast<std::size_t>(i)])) * rad_per_count_(i);
+    for (int i = 0; i < N; ++i) m(i) = from_count<S>(counts[static_cast<std::size_t>(i)]) * rad_per_count_(i);
     return m;
   }
   // Counts → motor angle → joint angle (m2jp).
@@ -780,16 +790,29 @@ class PuckConversion {
         out.status = ProtocolStatus::kValueOutOfRange;
         return out;
       }
-      const double d = ScalarMath<S>::to_double(x);
       std::int32_t v;
-      if (!(d < kTorqueMax + 0.5)) {
-        v = kTorqueMax;
-        out.saturated = static_cast<std::uint8_t>(out.saturated | (1u << i));
-      } else if (!(d > -kTorqueMax - 0.5)) {
-        v = -kTorqueMax;
-        out.saturated = static_cast<std::uint8_t>(out.saturated | (1u << i));
+      if constexpr (std::is_floating_point<S>::value) {  // in S: no double in the master's tick
+        const S lim = static_cast<S>(kTorqueMax) + S(0.5);  // 8191.5, exact
+        if (!(x < lim)) {
+          v = kTorqueMax;
+          out.saturated = static_cast<std::uint8_t>(out.saturated | (1u << i));
+        } else if (!(x > -lim)) {
+          v = -kTorqueMax;
+          out.saturated = static_cast<std::uint8_t>(out.saturated | (1u << i));
+        } else {
+          v = round_nearest_floating(x);
+        }
       } else {
-        v = round_nearest(d);
+        const double d = ScalarMath<S>::to_double(x);
+        if (!(d < kTorqueMax + 0.5)) {
+          v = kTorqueMax;
+          out.saturated = static_cast<std::uint8_t>(out.saturated | (1u << i));
+        } else if (!(d > -kTorqueMax - 0.5)) {
+          v = -kTorqueMax;
+          out.saturated = static_cast<std::uint8_t>(out.saturated | (1u << i));
+        } else {
+          v = round_nearest(d);
+        }
       }
       out.units[static_cast<std::size_t>(i)] = static_cast<std::int16_t>(v);
     }
@@ -816,6 +839,14 @@ class PuckConversion {
   // so that a float one ulp below 0.5 does not round up, as float(x + 0.5f) would.
   static std::int32_t round_nearest(double d) noexcept {
     return static_cast<std::int32_t>(d >= 0.0 ? d + 0.5 : d - 0.5);
+  }
+  // The same in a floating S without double and without x + 0.5 (which rounds a value one ulp
+  // below a half up): truncate, then compare the exact remainder with a half; |x| < 2^23.
+  template <typename F>
+  static std::int32_t round_nearest_floating(F x) noexcept {
+    const std::int32_t t = static_cast<std::int32_t>(x);  // toward zero
+    const F frac = x - static_cast<F>(t);               // exact
+    return frac >= F(0.5) ? t + 1 : (frac <= F(-0.5) ? t - 1 : t);
   }
 
   Transmission<S, N> t_;
