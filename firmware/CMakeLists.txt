@@ -34,7 +34,8 @@ include(CMakePackageConfigHelpers)
 install(TARGETS wam_core EXPORT wamTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# The self-test's comparison (app/selftest.h) is the project's own test code, not API.
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} PATTERN "selftest.h" EXCLUDE)
 install(EXPORT wamTargets NAMESPACE wam:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/wam)
 configure_package_config_file(wamConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/wamConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/wam)

@@ -18,11 +18,16 @@ function(run)
   endif()
 endfunction()
 run(${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${prefix})
-foreach(f include/wam/core/hybrid_controller.h lib/cmake/wam/wamConfig.cmake lib/cmake/wam/wamConfigVersion.cmake)
+foreach(f include/wam/core/hybrid_controller.h include/wam/app/contact_app.h lib/cmake/wam/wamConfig.cmake
+          lib/cmake/wam/wamConfigVersion.cmake)
   if(NOT EXISTS ${prefix}/${f})
     message(FATAL_ERROR "the install has no ${f}")
   endif()
 endforeach()
+# The project's own test code is not installed.
+if(EXISTS ${prefix}/include/wam/app/selftest.h)
+  message(FATAL_ERROR "the install holds include/wam/app/selftest.h, the self-test's code, not API")
+endif()
 run(${CMAKE_COMMAND} -S ${SOURCE_DIR}/tests/consumer -B ${WORK_DIR}/consumer -G ${GENERATOR}
     -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_CXX_COMPILER=${CXX_COMPILER} -DCMAKE_BUILD_TYPE=${BUILD_TYPE}
     "-DCMAKE_CXX_FLAGS=${CXX_FLAGS}" "-DCMAKE_EXE_LINKER_FLAGS=${LINKER_FLAGS}")

@@ -8,8 +8,9 @@
 //   both in base coordinates (KDL's "hybrid" representation). v̂ = J q̇ (Eq. 3).
 // - Its dual, the wrench f̂ = [f; m_p]: force and moment about the tool point p, in base
 //   coordinates; f̂ᵀ v̂ is power (Eq. 1), and τ = Jᵀ f̂ (Eq. 4).
-// With this pairing a point contact at the tool point has N = [n; 0], which is constant in the
-// base frame for a fixed plane (contact.h). The paper's spatial twist [v_O; ω] is related by a
+// With this pairing a point contact at the tool point has N = [−n; 0] (n the plane's outward
+// normal: the tool pushes along −n), which is constant in the base frame for a fixed plane
+// (contact.h). The paper's spatial twist [v_O; ω] is related by a
 // change of reference point; the dynamical projectors are the same in both, the kinematic ones
 // only when the theorem's assumption holds (kinematic_projectors.h).
 #pragma once
