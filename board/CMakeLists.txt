@@ -182,11 +182,19 @@ add_test(NAME firmware_qemu COMMAND ${PROJECT_SOURCE_DIR}/tests/mcu/firmware_qem
          ${PROJECT_SOURCE_DIR}/scripts/run-qemu $<TARGET_FILE:wam_fw> ${CMAKE_CURRENT_BINARY_DIR}/firmware_qemu)
 set_tests_properties(firmware_qemu PROPERTIES LABELS "mcu;qemu;firmware" TIMEOUT 120)
 # The bus master calls the CAN interface's virtuals: the bxCAN driver's; the driver calls its
-# clock (now_us) and its PollHook, which is a host test's hook, null on the target.
+# clock (now_us) and its PollHook, which is a host test's hook, null on the target. The
+# application calls its ports' virtuals: the bxCAN driver, TIM2's tick source, the clock and the
+# UART console of firmware_main.cpp (its tick observer is null on the board).
+# The application's control tick (ContactApp<float>::control_tick: reference, master tick,
+# core, phase checks) is held to 4 KiB of stack and to no software double (no __aeabi_d*
+# reachable from it: the M4F's FPU is single precision; the plan's double work is at init).
 wam_image_checks(wam_fw STACK_ARGS
+  --root "ContactApp<float>::control_tick" --budget "ContactApp<float>::control_tick=4096"
+  --forbid "ContactApp<float>::control_tick=^__aeabi_d|^(sin|cos|sqrt|atan2|acos|remainder|exp)$"
   --root TIM2_IRQHandler --root CAN1_RX0_IRQHandler --root CAN1_SCE_IRQHandler
   --indirect "^Reset_Handler$=^_GLOBAL__sub_I_"
   --indirect "WamBusMaster<float>::=BxCan::(send|receive)\\("
+  --indirect "ContactApp<float>::=BxCan::(send|receive)\\(|Tim2Ticks::wait_next|BoardClock::|UartConsole::"
   --indirect "BxCan::=now_us\\(" --indirect "init_clock=" --indirect "BxCan::(init|on_rx0_irq|recover)=")
 
 # The link-map check must be able to fail: a probe image that links the allocator, printf and

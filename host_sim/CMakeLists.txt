@@ -1,6 +1,28 @@
 # The host harness: the simulated WAM (plant, contact, disturbances, sensors), the contact-task
 # planner, the controllers under test, and the `wam-sim` command. Double precision throughout;
 # it links the very same control core as the firmware (wam::core).
+#
+# Three libraries, so that wam-ctrl (the firmware application on the host) links no simulator:
+#   wam_host_io   the host's buses and tools: SocketCAN, the in-memory bus, the bus recorder
+#                 (candump log), command-line helpers
+#   wam_ctrl      wam-ctrl's shell around the firmware's ContactApp (host tick source, clock,
+#                 console, ctrl.csv, summary.json)
+#   wam_sim       the simulated WAM: plant, sensors, planner, controllers, experiment, virtual
+#                 pucks and their CAN server, wam-sim's command line
+add_library(wam_host_io STATIC
+  src/cli_util.cpp
+  src/memory_bus.cpp
+  src/socketcan.cpp
+  src/bus_recorder.cpp
+)
+target_include_directories(wam_host_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(wam_host_io PUBLIC wam::core)
+wam_warnings(wam_host_io)
+
+add_library(wam_ctrl STATIC src/ctrl_app.cpp)
+target_link_libraries(wam_ctrl PUBLIC wam_host_io)
+wam_warnings(wam_ctrl)
+
 add_library(wam_sim STATIC
   src/planner.cpp
   src/plant.cpp
@@ -8,16 +30,12 @@ add_library(wam_sim STATIC
   src/controllers.cpp
   src/experiment.cpp
   src/cli.cpp
-  src/memory_bus.cpp
-  src/socketcan.cpp
   src/virtual_wam.cpp
-  src/bus_recorder.cpp
   src/can_server.cpp
-  src/ctrl_app.cpp
 )
 add_library(wam::sim ALIAS wam_sim)
-target_include_directories(wam_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(wam_sim PUBLIC wam::core)
+# wam::sim carries the other two, so a test links one library for either side of the bus.
+target_link_libraries(wam_sim PUBLIC wam_host_io wam_ctrl)
 wam_warnings(wam_sim)
 # Eigen's eigen-solver (cond(H) in the metrics) trips GCC 12's maybe-uninitialized after
 # inlining, a false positive (see tests/CMakeLists.txt).
@@ -29,5 +47,5 @@ wam_warnings(wam-sim)
 
 # wam-ctrl: the firmware's bus master (firmware/include/wam/app/) on the host's SocketCAN.
 add_executable(wam-ctrl src/ctrl_main.cpp)
-target_link_libraries(wam-ctrl PRIVATE wam::sim)
+target_link_libraries(wam-ctrl PRIVATE wam_ctrl)
 wam_warnings(wam-ctrl)

@@ -1,23 +1,26 @@
-// The board firmware (wam_fw): the bus master of the CAN issue on the STM32F405, through the
-// bxCAN driver, ticked by TIM2.
+// The board firmware (wam_fw): the firmware application (wam/app/contact_app.h, the same code
+// wam-ctrl runs on the host) on the STM32F405, through the bxCAN driver, paced by TIM2. This
+// file is its shell: it brings up the hardware and hands the application the bus, a tick
+// source, a clock and a console.
 //
 //   1. Clock tree to 168 MHz from the 8 MHz crystal (clock.h); on a dead crystal it stays on
 //      the 16 MHz HSI and says so.
-//   2. The UART log: USART2, PA2 (TX), 115200 8N1. Every line starts with "wam-fw: ".
+//   2. The console: USART2, PA2 (TX, the log) and PA3 (RX, commands), 115200 8N1. Every line
+//      starts with "wam-fw: " (the shell) or "wam-app: " (the application).
 //   3. The DWT cycle counter, to time each control tick on silicon.
 //   4. CAN1 on PB8 (RX) / PB9 (TX), 1 Mbit/s (21 tq, sample point 76.2 % at 42 MHz).
-//   5. The WAM: enumerate, wake, read VERS/CTS/IPNM/PIDX, MODE = TORQUE (wam_bus_master.h).
-//   6. TIM2 at 1 kHz; each update interrupt runs one master tick in the main loop: GET P, GET FT,
-//      the hybrid core in float, one packed-torque frame. The task on the board is to hold the
-//      arm where it was found (free motion, Eq. 37 with Ωmj = I): the first tick commands the
-//      core's safe torque (gravity compensation and damping), since the hold target is not known
-//      until the encoders have answered once.
+//   5. TIM2 at 1 kHz, then the application: it plans the contact task, starts up the WAM
+//      (enumerate, wake, VERS/CTS/IPNM/PIDX; pucks IDLE), and waits for "start" on the console:
+//      the arm never moves at power-up. Then MODE = TORQUE and the task, from wherever the arm
+//      is: to the approach pose, down until the F/T sensor feels the plane, the paper's S-path
+//      with the 10 +/- 8 N profile, lift-off, back, and a hold until "idle" is typed.
 // Once a second the log reports the ticks run, missed deadlines and the tick's cycles (DWT), and
-// so does a frame on the bus (timing_report.h: id 0x01F, to node 31, which no WAM node has).
-// Any failure on the way (no bxCAN, no bus, no arm) is logged with its reason, and the
-// firmware stays in a safe state: no torque frame is ever sent, the CPU sleeps between
-// interrupts. In QEMU (no RCC or bxCAN model) that is the expected ending; tests/mcu/
-// firmware_qemu.sh checks the log.
+// so does a frame on the bus (timing_report.h: id 0x01F, to node 31, which no WAM node has);
+// every phase change goes on the bus too (id 0x01E).
+// Any failure on the way (no bxCAN, no bus, no arm, a deadline stop) is logged with its
+// reason, and the firmware stays in a safe state: zero torque and IDLE sent if it had started,
+// no torque frame otherwise, the CPU sleeping between interrupts. In QEMU (no RCC or bxCAN
+// model) that is the expected ending; tests/mcu/firmware_qemu.sh checks the log.
 #include <cstdint>
 #include <limits>
 
@@ -27,9 +30,7 @@
 #include "clock.h"
 #include "periph.h"
 #include "regs.h"
-#include "wam/app/timing_report.h"
-#include "wam/app/wam_bus_master.h"
-#include "wam/core/hybrid_controller.h"
+#include "wam/app/contact_app.h"
 
 namespace s = wam::board::stm32f4;
 
@@ -70,7 +71,6 @@ std::uint32_t now_us() {
 }
 
 s::BxCan g_can(s::at<s::CanRegs>(s::kCan1Base), now_us);
-volatile std::uint32_t g_timer_ticks = 0;
 
 void pins_for_uart_and_can() {
   auto& rcc = s::at<s::RccRegs>(s::kRccBase);
@@ -83,6 +83,7 @@ void pins_for_uart_and_can() {
     g.AFR[pin / 8] = (g.AFR[pin / 8] & ~(0xFu << (4 * (pin % 8)))) | (af << (4 * (pin % 8)));
   };
   alternate(s::at<s::GpioRegs>(s::kGpioABase), 2, s::gpio::kAfUsart);  // USART2_TX
+  alternate(s::at<s::GpioRegs>(s::kGpioABase), 3, s::gpio::kAfUsart);  // USART2_RX
   alternate(s::at<s::GpioRegs>(s::kGpioBBase), 8, s::gpio::kAfCan);    // CAN1_RX
   alternate(s::at<s::GpioRegs>(s::kGpioBBase), 9, s::gpio::kAfCan);    // CAN1_TX
 }
@@ -93,7 +94,51 @@ void pins_for_uart_and_can() {
   for (;;) asm volatile("wfi");
 }
 
-wam::HybridController<float> g_ctl(wam::make_wam4_model<float>());
+// The application's ports on this board.
+volatile std::uint32_t g_timer_ticks = 0;
+
+class Tim2Ticks final : public wam::app::TickSource {
+ public:
+  std::uint32_t wait_next() override {
+    while (g_timer_ticks == seen_) asm volatile("wfi");
+    const std::uint32_t now = g_timer_ticks;
+    const std::uint32_t periods = first_ ? 1u : now - seen_;
+    first_ = false;
+    seen_ = now;
+    return periods;
+  }
+
+ private:
+  std::uint32_t seen_ = 0;
+  bool first_ = true;
+};
+
+class BoardClock final : public wam::app::Clock {
+ public:
+  explicit BoardClock(bool dwt) : dwt_(dwt) {}
+  std::uint32_t now_us() override { return ::now_us(); }
+  std::uint32_t cycles() override { return dwt_ ? s::at<s::DwtRegs>(s::kDwtBase).CYCCNT : 0u; }
+  bool has_cycles() const override { return dwt_; }
+
+ private:
+  bool dwt_;
+};
+
+class UartConsole final : public wam::app::Console {
+ public:
+  void write(const char* text) override { g_log.write(text); }
+  wam::app::Command poll() override {
+    char ch = 0;
+    for (int i = 0; i < 8 && g_log.read(ch); ++i) {  // a few bytes per tick: 115200 baud is 11.5 per ms
+      const wam::app::Command c = lines_.feed(ch);
+      if (c != wam::app::Command::kNone) return c;
+    }
+    return wam::app::Command::kNone;
+  }
+
+ private:
+  wam::app::LineReader lines_;
+};
 
 }  // namespace
 
@@ -132,52 +177,18 @@ int wam::board::image_main() {
   auto& nvic = s::at<s::NvicRegs>(s::kNvicBase);
   s::nvic_enable(nvic, s::irq::kCan1Rx0, 1);
   s::nvic_enable(nvic, s::irq::kCan1Sce, 1);
-  // 5. The WAM.
-  wam::HybridConfig<float> hc = wam::HybridConfig<float>::wam4_default();
-  hc.period_s = 1.0f / static_cast<float>(kRateHz);
-  g_ctl.configure(hc);
-  g_ctl.clear_contact();
-  static wam::app::WamBusMaster<float> master(g_can, g_ctl, wam::app::BusMasterConfig{});
-  const wam::app::StartupReport rep = master.startup();
-  if (!rep.ok()) {
-    say("wam-fw: the WAM did not start: ", wam::app::startup_step_name(rep.failed_step), "\n");
-    safe_state("the first node that failed: ", dec(rep.node));
-  }
-  say("wam-fw: WAM pucks 1-4 in TORQUE mode; holding the arm at ", dec(kRateHz), " Hz\n");
-  // 6. The control loop.
+  // 5. TIM2, then the application.
   const s::TickTimerSetup ts = s::tick_timer_setup(clk.apb1_timer_hz, kRateHz);
   s::start_tick_timer(s::at<s::TimRegs>(s::kTim2Base), ts);
   s::nvic_enable(nvic, s::irq::kTim2, 2);
-  using V4 = wam::Vec<float, 4>;
-  V4 hold = V4::Constant(std::numeric_limits<float>::quiet_NaN());  // unknown: the first tick is safe
-  std::uint32_t seen = g_timer_ticks, missed = 0, ran = 0, worst = 0, sum = 0, n = 0;
-  for (;;) {
-    while (g_timer_ticks == seen) asm volatile("wfi");
-    const std::uint32_t now = g_timer_ticks;
-    missed += now - seen - 1u;  // timer periods that passed while the last tick ran
-    seen = now;
-    const std::uint32_t c0 = dwt.CYCCNT;
-    const auto out = master.tick(hold, V4::Zero(), V4::Zero(), wam::Vec6<float>::Zero());
-    const std::uint32_t cycles = dwt.CYCCNT - c0;
-    if (out.ran) {
-      ++ran;
-      if (!(hold(0) == hold(0))) hold = out.q;  // the encoders' first answer is the hold target
-    }
-    worst = cycles > worst ? cycles : worst;
-    sum += cycles;
-    ++n;
-    if (master.state() != wam::app::WamBusMaster<float>::State::kRunning) safe_state("the bus master stopped: ", "too many missed replies");
-    if (n == kRateHz) {
-      say("wam-fw: ", dec(ran), " ticks in the last second, ", dec(missed));
-      say(" missed deadlines; tick ", have_dwt ? dec(sum / n) : "?", " cycles mean, ");
-      say(have_dwt ? dec(worst) : "?", " max\n");
-      wam::app::TimingReport tr;  // the same on the bus, to node 31 (timing_report.h)
-      tr.ticks = ran;
-      tr.missed = missed;
-      tr.mean_cycles = have_dwt ? sum / n : 0xFFFFu;
-      tr.max_cycles = have_dwt ? worst : 0xFFFFu;
-      g_can.send(wam::app::encode_timing_report(tr));  // best effort: a full mailbox skips one
-      ran = worst = sum = n = missed = 0;
-    }
-  }
+  g_log.enable_rx();
+  wam::app::AppConfig ac;
+  ac.rate_hz = kRateHz;
+  ac.idle_when_done = false;  // hold at the end until "idle" is typed
+  static Tim2Ticks ticks;
+  static BoardClock clock(have_dwt);
+  static UartConsole console;
+  static wam::app::ContactApp<float> app(g_can, ticks, clock, console, ac);
+  const wam::app::AppEnd end = app.run(nullptr);
+  safe_state("the application ended: ", wam::app::app_end_name(end));
 }

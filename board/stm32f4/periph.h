@@ -80,8 +80,21 @@ class UartLog {
   }
   std::uint32_t dropped() const { return dropped_; }
 
+  // The receiver (the console's commands): RE on, then read() polls for one byte. An overrun
+  // (ORE: bytes came faster than they were read) is cleared by the SR-then-DR read and counted.
+  void enable_rx() { u_.CR1 = u_.CR1 | usart::CR1_RE.mask(); }
+  bool read(char& ch) {
+    const std::uint32_t sr = u_.SR;
+    if ((sr & usart::SR_ORE.mask()) != 0u) ++overruns_;
+    if ((sr & (usart::SR_RXNE.mask() | usart::SR_ORE.mask())) == 0u) return false;
+    ch = static_cast<char>(u_.DR & 0xFFu);
+    return (sr & usart::SR_RXNE.mask()) != 0u;
+  }
+  std::uint32_t overruns() const { return overruns_; }
+
  private:
   UsartRegs& u_;
+  std::uint32_t overruns_ = 0;
   std::uint32_t max_polls_;
   std::uint32_t dropped_ = 0;
 };

@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <ostream>
 
+#include "wam/app/task_sequence.h"
+#include "wam/app/timing_report.h"
 #include "wam/core/kinematics.h"
 
 namespace wam::sim {
@@ -55,8 +57,21 @@ std::unique_ptr<VirtualWamServer> VirtualWamServer::create(const SimConfig& c, T
   s->wam_ = std::make_unique<VirtualWam>(*s->plant_, port, vc);
   VirtualWamServer* self = s.get();
   s->wam_->set_torque_observer([self] { self->on_torque(); });
+  s->wam_->set_other_frame_observer([self](const can::CanFrame& f) { self->on_other_frame(f); });
   if (csv) *csv << kLogHeader << "\n";
   return s;
+}
+
+void VirtualWamServer::on_other_frame(const can::CanFrame& f) {
+  app::PhaseReport pr;
+  if (!app::decode_phase_report(f, pr)) return;
+  phased_ = true;
+  if (pr.phase == static_cast<std::uint8_t>(app::Phase::kPath) && !scoring_ && !scoring_done_) {
+    path_pending_ = true;
+  } else if (scoring_) {
+    scoring_ = false;
+    scoring_done_ = true;
+  }
 }
 
 void VirtualWamServer::on_torque() {
@@ -65,7 +80,14 @@ void VirtualWamServer::on_torque() {
     torque_seen_ = true;
     t_first_torque_ = wam_->time();
   }
-  const double t = wam_->time() - t_first_torque_;
+  if (path_pending_) {
+    path_pending_ = false;
+    scoring_ = true;
+    t_path_ = wam_->time();
+  }
+  // Without phase reports every torque frame is scored from the first one; with them, the path.
+  const bool scored = phased_ ? scoring_ : true;
+  const double t = wam_->time() - (phased_ ? t_path_ : t_first_torque_);
   const TaskSample d = planner_.sample(t);
   const Vec4d tau = wam_->held_joint_torque();
   const ContactState cs = plant_->evaluate(wam_->applied_joint_torque()).contact;
@@ -84,8 +106,10 @@ void VirtualWamServer::on_torque() {
   r.tip_d = d.p;
   r.swing = swing_angle(plant_->model(), plant_->q());
   r.swing_d = d.swing;
-  acc_.add(r, *plant_);
-  if (csv_) write_csv_row(*csv_, r);
+  if (scored) {
+    acc_.add(r, *plant_);
+    if (csv_) write_csv_row(*csv_, r);
+  }
   const Vec4d& q = plant_->q();
   if (!q.allFinite() || !plant_->dq().allFinite() || ((q - plant_->model().q_max).array() > 0.5).any() ||
       ((plant_->model().q_min - q).array() > 0.5).any()) {

@@ -1,31 +1,45 @@
 #include "wam/sim/ctrl_app.h"
 
+#include <poll.h>
 #include <time.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <memory>
 #include <ostream>
 #include <sstream>
 
 #include "wam/core/kinematics.h"
-#include "wam/sim/cli.h"
+#include "wam/sim/cli_util.h"
 
 namespace wam::sim {
 
 std::string ctrl_usage() {
   return R"(Usage: wam-ctrl --can IFACE [options]
 
-The WAM's bus master, the firmware application built for the host: starts up the arm on the
-CAN interface IFACE (enumerate, wake, read VERS/CTS/IPNM/PIDX, MODE = TORQUE), runs the
-contact task with the hybrid motion/force controller (Eq. 37; Eqs. 44/46 projectors), one tick
-per period (GET P to the WAM group, GET FT, four position and two F/T replies, the core tick,
-one packed-torque frame), then zero torque and MODE = IDLE. A simulated WAM for it:
-wam-sim --can IFACE.
+The WAM's bus master, the firmware application (the board's, built for the host): starts up
+the arm on the CAN interface IFACE (enumerate, wake, read VERS/CTS/IPNM/PIDX; the pucks stay
+IDLE), waits for the start command, then MODE = TORQUE and the contact task with the hybrid
+motion/force controller (Eq. 37; Eqs. 44/46 projectors), one tick per period (GET P to the WAM
+group, GET FT while force is in use, the replies, the core tick, one packed-torque frame), then
+zero torque and MODE = IDLE. A simulated WAM for it: wam-sim --can IFACE.
+
+The task (--sequence full): from wherever the arm is found, a joint move to the approach pose
+above the path's start, the approach of the plane at a bounded speed until the F/T sensor
+feels it, the S-path with the 10 +/- 8 N force profile, lift-off, the move back, a hold, then
+IDLE. --sequence path: the paper's experiment alone (the arm at rest on the plane at the path's
+start).
+
+Commands on stdin (one per line): start, idle (stop now: zero torque, IDLE), status.
 
   --can IFACE           SocketCAN interface (can0, vcan0), required
-  --task NAME           paper (1 s, default) or long (5 s)
-  --duration S          task duration, seconds (overrides the task's)
+  --autostart           start without waiting for 'start' on stdin (scripts, tests)
+  --sequence KIND       full (default) or path (the paper's experiment alone)
+  --task NAME           paper (1 s path, default) or long (5 s)
+  --duration S          the path's duration, seconds (overrides the task's)
   --rate HZ             control rate, 50 to 2000 (default 1000; libbarrett's is 500)
   --float               run the control core in float, as on the Cortex-M4F
   --time MODE           realtime (default: ticks on wall-clock deadlines, period jitter measured)
@@ -33,6 +47,7 @@ wam-sim --can IFACE.
                         in lockstep)
   --reply-timeout US    wait for each expected reply at most US microseconds (default 400)
   --max-missed N        missed ticks in a row before MODE = IDLE and stop (default 5)
+  --max-late N          real time: a tick so late that N periods passed stops the task (default 5)
   --no-ft               run without the F/T sensor (the force loop then sees zero)
   --out DIR             output directory (default out/wam-ctrl): ctrl.csv, summary.json, bus.log
   --candump FILE        write the bus log (candump -l format, canplayer replays it) to FILE
@@ -46,9 +61,10 @@ Deadlines: a tick whose replies are late holds the last torque once, then comman
 after --max-missed such ticks in a row the pucks go IDLE and the run stops. SIGINT/SIGTERM end
 the run the same clean way (zero torque, IDLE).
 
-Exit status: 0 the task ran to the end, 1 the run stopped early (deadlines, interrupted),
-2 bad usage (unknown option, bad value, unwritable output directory), 3 the CAN interface
-cannot be used, 4 the arm did not answer at start-up (the message says which node and step).
+Exit status: 0 the task ran to the end, 1 the run stopped early (deadlines, interrupted, no
+start, no contact found), 2 bad usage (unknown option, bad value, unwritable output directory,
+a task that cannot be planned), 3 the CAN interface cannot be used, 4 the arm did not answer at
+start-up (the message says which node and step).
 )";
 }
 
@@ -69,8 +85,9 @@ bool parse_ctrl_cli(const std::vector<std::string>& args, CtrlOptions* o, std::s
     if (a == "--no-candump") { o->write_candump = false; continue; }
     if (a == "--no-log") { o->write_log = false; continue; }
     if (a == "--quiet") { o->quiet = true; continue; }
+    if (a == "--autostart") { o->autostart = true; continue; }
     if (!next_value(args, i,
-                    {"--can", "--task", "--duration", "--rate", "--time", "--reply-timeout", "--max-missed", "--out",
+                    {"--can", "--sequence", "--task", "--duration", "--rate", "--time", "--reply-timeout", "--max-missed", "--max-late", "--out",
                      "--candump"},
                     error))
       return false;
@@ -81,9 +98,13 @@ bool parse_ctrl_cli(const std::vector<std::string>& args, CtrlOptions* o, std::s
     if (a == "--can") {
       if (!valid_iface_name(v)) return bad_value("expected an interface name such as vcan0 (at most 15 characters)");
       o->iface = v;
+    } else if (a == "--sequence") {
+      if (v == "full") o->sequence.path_only = false;
+      else if (v == "path") o->sequence.path_only = true;
+      else return bad_value("expected full or path");
     } else if (a == "--task") {
-      if (v == "paper") o->task = TaskSpec::paper_default();
-      else if (v == "long") o->task = TaskSpec::long_task();
+      if (v == "paper") o->task = app::ContactTaskSpec::paper_default();
+      else if (v == "long") o->task = app::ContactTaskSpec::long_task();
       else return bad_value("expected paper or long");
     } else if (a == "--duration") {
       if (!to_double(v, &d) || d < 0.05 || d > 3600.0) return bad_value("expected seconds within [0.05, 3600]");
@@ -101,6 +122,9 @@ bool parse_ctrl_cli(const std::vector<std::string>& args, CtrlOptions* o, std::s
     } else if (a == "--max-missed") {
       if (!to_int(v, &n) || n < 2 || n > 1000) return bad_value("expected an integer within [2, 1000]");
       o->master.max_missed_ticks = n;
+    } else if (a == "--max-late") {
+      if (!to_int(v, &n) || n < 2 || n > 100000) return bad_value("expected an integer within [2, 100000]");
+      o->max_late_periods = static_cast<std::uint32_t>(n);
     } else if (a == "--out") {
       if (v.empty()) return bad_value("expected a directory");
       o->out_dir = v;
@@ -171,114 +195,221 @@ void sleep_until(double t_s) {
 
 const char* const kCtrlHeader =
     "t,q1,q2,q3,q4,qd1,qd2,qd3,qd4,dq1,dq2,dq3,dq4,tau1,tau2,tau3,tau4,puck1,puck2,puck3,puck4,fz_meas,fz_d,ran,"
-    "status,period_us,work_us,late_us";
+    "status,period_us,work_us,late_us,phase";
+
+// The host's tick source: absolute CLOCK_MONOTONIC deadlines (real time), or none (lockstep).
+// It measures what the pacing did: periods, jitter, lateness.
+class HostTicks final : public app::TickSource {
+ public:
+  HostTicks(bool realtime, double period_s) : realtime_(realtime), T_(period_s) {}
+  std::uint32_t wait_next() override {
+    if (!realtime_) return 1;
+    if (!started_) {
+      started_ = true;
+      next_ = now_s();
+      last_start_ = next_;
+      late_.push_back(0.0);
+      return 1;
+    }
+    // The tick that just ended: did it end after its period?
+    const double end = now_s();
+    std::uint32_t periods = 1;
+    next_ += T_;
+    if (end > next_ + T_) {  // more than a period behind: count the periods, start again from now
+      ++overruns_;
+      periods = static_cast<std::uint32_t>((end - next_) / T_) + 1u;
+      next_ = end;
+    }
+    if (end > next_) ++missed_;
+    sleep_until(next_);
+    const double start = now_s();
+    const double period = 1e6 * (start - last_start_);
+    periods_.push_back(period);
+    jitter_.push_back(std::fabs(period - 1e6 * T_ * periods));
+    late_.push_back(1e6 * (start - next_));
+    last_start_ = start;
+    return periods;
+  }
+  bool realtime_;
+  double T_;
+  bool started_ = false;
+  double next_ = 0.0, last_start_ = 0.0;
+  long missed_ = 0, overruns_ = 0;
+  std::vector<double> periods_, jitter_, late_;
+};
+
+class HostClock final : public app::Clock {
+ public:
+  std::uint32_t now_us() override { return static_cast<std::uint32_t>(static_cast<std::uint64_t>(now_s() * 1e6)); }
+};
+
+// The console: the log to stdout (unless quiet), commands from --autostart, the stop flag
+// (SIGINT/SIGTERM: idle) and stdin lines (start, idle, status), read without blocking.
+class HostConsole final : public app::Console {
+ public:
+  HostConsole(bool quiet, bool autostart, const std::atomic<bool>* stop) : quiet_(quiet), start_(autostart), stop_(stop) {}
+  void write(const char* text) override {
+    if (!quiet_) std::fputs(text, stdout);
+  }
+  app::Command poll() override {
+    if (stop_ && stop_->load()) {
+      interrupted_ = true;
+      return app::Command::kIdle;
+    }
+    if (start_) {
+      start_ = false;
+      started_ = true;
+      return app::Command::kStart;
+    }
+    // stdin closed before a start: nobody can start the arm, so the wait ends (no start).
+    if (stdin_closed_) return started_ ? app::Command::kNone : app::Command::kIdle;
+    // A byte at a time while stdin has any (at most 64 per poll), so that nothing read is lost
+    // when a command completes.
+    for (int i = 0; i < 64; ++i) {
+      pollfd p{0, POLLIN, 0};
+      if (::poll(&p, 1, 0) <= 0 || !(p.revents & (POLLIN | POLLHUP))) return app::Command::kNone;
+      char ch = 0;
+      if (::read(0, &ch, 1) != 1) {
+        stdin_closed_ = true;
+        return started_ ? app::Command::kNone : app::Command::kIdle;
+      }
+      const app::Command c = lines_.feed(ch);
+      if (c == app::Command::kStart) started_ = true;
+      if (c == app::Command::kUnknown) std::fprintf(stderr, "wam-ctrl: unknown command (start, idle, status)\n");
+      if (c != app::Command::kNone && c != app::Command::kUnknown) return c;
+    }
+    return app::Command::kNone;
+  }
+  bool quiet_, start_;
+  const std::atomic<bool>* stop_;
+  bool stdin_closed_ = false, interrupted_ = false, started_ = false;
+  app::LineReader lines_;
+};
+
+// Per tick: ctrl.csv, the work time, the master's view of the force error on the path.
+template <typename S>
+class HostObserver final : public app::TickObserver<S> {
+ public:
+  HostObserver(std::ostream* csv, const HostTicks& ticks, double period) : csv_(csv), ticks_(ticks), T_(period) {}
+  void on_tick(const app::TickRecord<S>& r) override {
+    const app::MasterTick<S>& mt = *r.out;
+    const app::Reference<S>& ref = *r.ref;
+    work_.push_back(static_cast<double>(r.work_us));
+    const double fz = static_cast<double>(r.fz_measured), fzd = static_cast<double>(ref.fz);
+    if (mt.ran && ref.phase == app::Phase::kPath) {
+      sum_f2_ += (fz - fzd) * (fz - fzd);
+      ++path_ran_;
+    }
+    if (!csv_) return;
+    const std::size_t n = ticks_.periods_.size();
+    const double period = n > 0 ? ticks_.periods_[n - 1] : 0.0;
+    const double late = ticks_.late_.empty() ? 0.0 : ticks_.late_.back();
+    char b[800];
+    int m = std::snprintf(b, sizeof b, "%.6f", static_cast<double>(r.k) * T_);
+    auto add4 = [&](const Vec4d& v) {
+      for (int i = 0; i < 4; ++i) m += std::snprintf(b + m, sizeof b - static_cast<std::size_t>(m), ",%.9g", v(i));
+    };
+    add4(mt.q.template cast<double>());
+    add4(ref.qd.template cast<double>());
+    add4(mt.dq.template cast<double>());
+    add4(mt.core.tau.template cast<double>());
+    std::snprintf(b + m, sizeof b - static_cast<std::size_t>(m), ",%d,%d,%d,%d,%.6g,%.6g,%d,%u,%.1f,%u,%.1f,%s\n",
+                  mt.puck_torque[0], mt.puck_torque[1], mt.puck_torque[2], mt.puck_torque[3], fz, fzd, mt.ran ? 1 : 0,
+                  static_cast<unsigned>(mt.core.status), period, static_cast<unsigned>(r.work_us), late,
+                  app::phase_name(ref.phase));
+    *csv_ << b;
+  }
+  std::ostream* csv_;
+  const HostTicks& ticks_;
+  double T_;
+  std::vector<double> work_;
+  double sum_f2_ = 0.0;
+  long path_ran_ = 0;
+};
 
 template <typename S>
 void run_with(BusRecorder& bus, const CtrlOptions& o, std::ostream* csv, const std::atomic<bool>* stop, CtrlResult* r) {
   const double wall0 = now_s();
-  ContactTaskPlanner planner;
-  std::string perr;
-  if (!planner.init(o.task, make_wam4_model<double>(), &perr)) {
-    r->error = "task: " + perr;
-    return;
+  app::AppConfig ac;
+  ac.task = o.task;
+  ac.sequence = o.sequence;
+  ac.master = o.master;
+  ac.rate_hz = o.rate_hz;
+  ac.idle_when_done = true;
+  ac.max_late_periods = o.max_late_periods;
+  // The task is planned before anything goes on the bus: a bad one is a usage error.
+  {
+    app::TaskSequence<S> probe;
+    const app::SequenceCheck c = probe.init(o.task, make_wam4_model<double>(), o.sequence);
+    if (!c.ok()) {
+      char b[200];
+      if (!c.path.ok())
+        std::snprintf(b, sizeof b, "task: %s (at s = %.4f)", app::path_error_name(c.path.error), c.path.s);
+      else
+        std::snprintf(b, sizeof b, "task: an approach or lift pose is out of reach or outside the joint limits");
+      r->error = b;
+      return;
+    }
   }
-  HybridController<S> ctl(make_wam4_model<S>());
-  HybridConfig<S> hc = HybridConfig<S>::wam4_default();
-  const double T = 1.0 / o.rate_hz;
-  hc.period_s = sc<S>(T);
-  ctl.configure(hc);
-  ctl.set_plane_contact(planner.plane_normal().cast<S>(), planner.plane_point().cast<S>());
-  app::WamBusMaster<S> master(bus, ctl, o.master);
-
-  r->startup = master.startup();
-  r->started = r->startup.ok();
-  if (!r->started) return;
-
-  r->startup_frames = bus.sent().frames + bus.received().frames;
-  bus.reset_counts();
-  const long ticks = std::lround(o.task.duration_s * o.rate_hz) + 1;
-  r->ticks_planned = ticks;
-  std::vector<double> periods, jitter, work, late;
-  periods.reserve(static_cast<std::size_t>(ticks));
-  jitter.reserve(static_cast<std::size_t>(ticks));
-  work.reserve(static_cast<std::size_t>(ticks));
-  late.reserve(static_cast<std::size_t>(ticks));
+  HostTicks ticks(o.realtime, 1.0 / o.rate_hz);
+  HostClock clock;
+  HostConsole console(o.quiet, o.autostart, stop);
   if (csv) *csv << kCtrlHeader << "\n";
-  const Vec3d n = planner.plane_normal();
-  double sum_f2 = 0.0;
-  long ran = 0;
-  double next = now_s();
-  double prev_start = 0.0;
-  for (long k = 0; k < ticks; ++k) {
-    if (stop && stop->load()) {
-      r->interrupted = true;
-      break;
-    }
-    if (o.realtime) sleep_until(next);
-    const double start = now_s();
-    const TaskSample d = planner.sample(static_cast<double>(k) * T);
-    const app::MasterTick<S> mt = master.tick(d.qd.cast<S>(), d.dqd.cast<S>(), d.ddqd.cast<S>(), d.wrench.cast<S>());
-    const double end = now_s();
-    const double period = k > 0 ? 1e6 * (start - prev_start) : 0.0;
-    const double w = 1e6 * (end - start);
-    const double lateness = o.realtime ? 1e6 * (start - next) : 0.0;
-    if (k > 0) {
-      periods.push_back(period);
-      jitter.push_back(std::fabs(period - 1e6 * T));
-    }
-    work.push_back(w);
-    if (o.realtime) {
-      late.push_back(lateness);
-      if (end > next + T) ++r->missed_deadlines;
-      next += T;
-      if (end > next + T) {  // more than a period behind: start again from now
-        ++r->overruns;
-        next = end;
+  HostObserver<S> obs(csv, ticks, 1.0 / o.rate_hz);
+  bus.reset_counts();
+  // Count the start-up frames apart: the recorder is reset when the app reports TORQUE (its
+  // first phase report is the first frame after MODE = TORQUE was read back).
+  struct Marker final : app::Console {
+    Marker(HostConsole& c, BusRecorder& b, long* frames) : c_(c), b_(b), frames_(frames) {}
+    void write(const char* text) override {
+      if (std::strncmp(text, "wam-app: TORQUE", 15) == 0) {
+        *frames_ = b_.sent().frames + b_.received().frames;
+        b_.reset_counts();
       }
+      c_.write(text);
     }
-    prev_start = start;
-    double fz_meas = 0.0;
-    if (mt.ran) {
-      fz_meas = -n.dot(mt.wrench_measured.template head<3>().template cast<double>());
-      sum_f2 += (fz_meas - d.fz) * (fz_meas - d.fz);
-      ++ran;
-    }
-    if (csv) {
-      char b[768];
-      int m = std::snprintf(b, sizeof b, "%.6f", static_cast<double>(k) * T);
-      auto add4 = [&](const Vec4d& v) {
-        for (int i = 0; i < 4; ++i) m += std::snprintf(b + m, sizeof b - static_cast<std::size_t>(m), ",%.9g", v(i));
-      };
-      add4(mt.q.template cast<double>());
-      add4(d.qd);
-      add4(mt.dq.template cast<double>());
-      add4(mt.core.tau.template cast<double>());
-      std::snprintf(b + m, sizeof b - static_cast<std::size_t>(m), ",%d,%d,%d,%d,%.6g,%.6g,%d,%u,%.1f,%.1f,%.1f\n",
-                    mt.puck_torque[0], mt.puck_torque[1], mt.puck_torque[2], mt.puck_torque[3], fz_meas, d.fz,
-                    mt.ran ? 1 : 0, static_cast<unsigned>(mt.core.status), period, w, lateness);
-      *csv << b;
-    }
-    if (master.state() != app::WamBusMaster<S>::State::kRunning) {
-      r->stopped_by_master = true;
-      break;
-    }
-  }
+    app::Command poll() override { return c_.poll(); }
+    HostConsole& c_;
+    BusRecorder& b_;
+    long* frames_;
+  };
+  Marker marker(console, bus, &r->startup_frames);
+  // The app holds the core, the master and the plan (a few KiB): on the heap here, static on the
+  // board.
+  auto a = std::make_unique<app::ContactApp<S>>(bus, ticks, clock, marker, ac);
+  r->end = a->run(&obs);
+  r->startup = a->startup_report();
+  r->started = r->startup.ok() && r->end != app::AppEnd::kStartupFailed;
+  r->app = a->counters();
+  r->sequence = a->sequence().result();
+  r->counters = a->master_counters();
+  r->stopped_by_master = r->end == app::AppEnd::kDeadlineStop;
+  r->interrupted = r->end == app::AppEnd::kIdleCommand;
+  r->ticks_planned = o.sequence.path_only ? std::lround(o.task.duration_s * o.rate_hz) + 1 : 0;
   r->tx = bus.sent();
   r->rx = bus.received();
   r->error_frames = bus.error_frames();
-  r->counters = master.counters();
-  master.shutdown();
+  // Per tick: the control cycle's frames, without the telemetry and the shutdown's two frames.
   const double nt = static_cast<double>(std::max(1L, r->counters.ticks));
-  r->frames_per_tick = static_cast<double>(r->tx.frames + r->rx.frames) / nt;
-  r->bits_per_tick = static_cast<double>(r->tx.bits_worst_case + r->rx.bits_worst_case) / nt;
+  const long shutdown_frames = r->counters.ticks > 0 ? 2 : 0;
+  const long shutdown_bits = r->counters.ticks > 0
+                                 ? static_cast<long>(can::frame_bits_worst_case(can::kPackedTorqueDlc) +
+                                                     can::frame_bits_worst_case(can::kSetDlc))
+                                 : 0;
+  r->frames_per_tick =
+      static_cast<double>(r->tx.frames + r->rx.frames - r->app.telemetry_frames - shutdown_frames) / nt;
+  r->bits_per_tick = static_cast<double>(r->tx.bits_worst_case + r->rx.bits_worst_case - r->app.telemetry_bits -
+                                         shutdown_bits) / nt;
   r->load_at_rate = r->bits_per_tick * o.rate_hz / can::kBarrettBitRateBps;
   r->load_500hz = r->bits_per_tick * 500.0 / can::kBarrettBitRateBps;
   r->load_1khz = r->bits_per_tick * 1000.0 / can::kBarrettBitRateBps;
-  r->force_rms_error_n = ran > 0 ? std::sqrt(sum_f2 / static_cast<double>(ran)) : 0.0;
-  r->period_us = percentiles(periods);
-  r->jitter_us = percentiles(jitter);
-  r->work_us = percentiles(work);
-  r->late_us = percentiles(late);
+  r->force_rms_error_n = obs.path_ran_ > 0 ? std::sqrt(obs.sum_f2_ / static_cast<double>(obs.path_ran_)) : 0.0;
+  r->period_us = percentiles(ticks.periods_);
+  r->jitter_us = percentiles(ticks.jitter_);
+  r->work_us = percentiles(obs.work_);
+  r->late_us = percentiles(ticks.late_);
+  r->missed_deadlines = ticks.missed_;
+  r->overruns = ticks.overruns_;
   r->wall_time_s = now_s() - wall0;
 }
 
@@ -305,7 +436,8 @@ void write_ctrl_summary_json(std::ostream& os, const CtrlOptions& o, const CtrlR
       "{\n"
       "  \"iface\": \"%s\",\n  \"scalar\": \"%s\",\n  \"time\": \"%s\",\n  \"rate_hz\": %.6g,\n"
       "  \"task_duration_s\": %.6g,\n  \"use_force_sensor\": %s,\n"
-      "  \"started\": %s,\n  \"startup\": \"%s\",\n"
+      "  \"started\": %s,\n  \"startup\": \"%s\",\n  \"sequence\": \"%s\",\n  \"end\": \"%s\",\n"
+      "  \"phase_changes\": %ld,\n  \"telemetry_frames\": %ld,\n  \"app_ticks\": %ld,\n"
       "  \"ticks_planned\": %ld,\n  \"ticks\": %ld,\n  \"complete_ticks\": %ld,\n  \"held_ticks\": %ld,\n"
       "  \"zero_torque_ticks\": %ld,\n  \"idle_stops\": %ld,\n  \"missing_position\": %ld,\n  \"missing_ft\": %ld,\n"
       "  \"unexpected_frames\": %ld,\n  \"malformed_frames\": %ld,\n  \"send_failures\": %ld,\n"
@@ -318,7 +450,9 @@ void write_ctrl_summary_json(std::ostream& os, const CtrlOptions& o, const CtrlR
       "  \"force_rms_error_measured_n\": %.6g,\n  \"wall_time_s\": %.4f\n}\n",
       o.iface.c_str(), o.use_float ? "float" : "double", o.realtime ? "realtime" : "lockstep", o.rate_hz,
       o.task.duration_s, o.master.use_force_sensor ? "true" : "false", r.started ? "true" : "false",
-      r.started ? "ok" : !r.error.empty() ? r.error.c_str() : describe_startup_failure(r.startup).c_str(), r.ticks_planned, c.ticks, c.complete_ticks,
+      r.started ? "ok" : !r.error.empty() ? r.error.c_str() : describe_startup_failure(r.startup).c_str(),
+      o.sequence.path_only ? "path" : "full", app::app_end_name(r.end), r.app.phase_changes, r.app.telemetry_frames,
+      r.app.ticks, r.ticks_planned, c.ticks, c.complete_ticks,
       c.held_ticks, c.zero_torque_ticks, c.idle_stops, c.missing_position, c.missing_ft, c.unexpected_frames,
       c.malformed_frames, c.send_failures, r.stopped_by_master ? "true" : "false", r.interrupted ? "true" : "false",
       pct_json(r.period_us).c_str(), pct_json(r.jitter_us).c_str(), pct_json(r.work_us).c_str(),

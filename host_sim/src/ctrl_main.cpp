@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "wam/sim/bus_recorder.h"
-#include "wam/sim/cli.h"
+#include "wam/sim/cli_util.h"
 #include "wam/sim/ctrl_app.h"
 #include "wam/sim/socketcan.h"
 
@@ -90,9 +90,11 @@ int main(int argc, char** argv) {
   }
   const wam::app::BusMasterCounters& c = r.counters;
   if (!o.quiet) {
-    std::printf("wam-ctrl on %s (%s, %s, %.0f Hz): %ld/%ld ticks complete, %ld held, %ld zero-torque, %ld idle stops\n",
+    std::printf("wam-ctrl on %s (%s, %s, %.0f Hz, %s): %s; %ld of %ld ticks complete, %ld held, %ld zero-torque, "
+                "%ld idle stops\n",
                 o.iface.c_str(), o.use_float ? "float" : "double", o.realtime ? "real time" : "lockstep", o.rate_hz,
-                c.complete_ticks, r.ticks_planned, c.held_ticks, c.zero_torque_ticks, c.idle_stops);
+                o.sequence.path_only ? "the path alone" : "the full task", wam::app::app_end_name(r.end),
+                c.complete_ticks, c.ticks, c.held_ticks, c.zero_torque_ticks, c.idle_stops);
     std::printf("  bus: %.2f frames and %.1f worst-case bits per tick: %.1f %% of 1 Mbit/s at %.0f Hz "
                 "(%.1f %% at 500 Hz, %.1f %% at 1 kHz)\n",
                 r.frames_per_tick, r.bits_per_tick, 100.0 * r.load_at_rate, o.rate_hz, 100.0 * r.load_500hz,
@@ -108,6 +110,10 @@ int main(int argc, char** argv) {
   }
   if (r.interrupted) {
     std::cerr << "wam-ctrl: interrupted: zero torque and MODE = IDLE sent\n";
+    return 1;
+  }
+  if (r.end != wam::app::AppEnd::kDone && r.end != wam::app::AppEnd::kDeadlineStop) {
+    std::cerr << "wam-ctrl: " << wam::app::app_end_name(r.end) << "; the pucks are IDLE\n";
     return 1;
   }
   if (r.stopped_by_master) {

@@ -239,6 +239,7 @@ void VirtualWam::handle(const CanFrame& f) {
   const bool to_safety = cfg_.safety_module_present && !id.is_group && id.receiver_or_group == can::node::kSafety;
   const bool to_one_puck = !id.is_group && id.receiver_or_group >= 1 && id.receiver_or_group <= kPucks;
   if (!to_pucks && !to_ft && !to_safety && !to_one_puck) {
+    if (on_other_) on_other_(f);
     ++counters_.frames_not_for_us;
     return;
   }

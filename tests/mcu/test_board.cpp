@@ -598,4 +598,27 @@ TEST(Periph, UartLogWritesAndDropsWhenTheUartIsStuck) {
   EXPECT_EQ(log.dropped(), 3u);
 }
 
+TEST(Periph, UartReadsTheConsoleAndCountsOverruns) {
+  s::UsartRegs u{};
+  s::UartLog log(u, 50);
+  log.init(42000000u, 115200u);
+  log.enable_rx();
+  EXPECT_EQ(u.CR1, s::usart::CR1_UE.mask() | s::usart::CR1_TE.mask() | s::usart::CR1_RE.mask());
+  char ch = 0;
+  EXPECT_FALSE(log.read(ch));  // nothing received
+  u.SR = s::usart::SR_RXNE.mask();
+  u.DR = 's';
+  ASSERT_TRUE(log.read(ch));
+  EXPECT_EQ(ch, 's');
+  EXPECT_EQ(log.overruns(), 0u);
+  u.SR = s::usart::SR_RXNE.mask() | s::usart::SR_ORE.mask();  // a byte lost before this one
+  u.DR = 't';
+  ASSERT_TRUE(log.read(ch));
+  EXPECT_EQ(ch, 't');
+  EXPECT_EQ(log.overruns(), 1u);
+  u.SR = s::usart::SR_ORE.mask();  // an overrun alone: cleared by the read, nothing handed up
+  EXPECT_FALSE(log.read(ch));
+  EXPECT_EQ(log.overruns(), 2u);
+}
+
 }  // namespace

@@ -51,3 +51,14 @@ set_tests_properties(hil_vcan PROPERTIES LABELS "sim;can;socketcan;vcan;hil" TIM
 # wam-ctrl's run against wam-sim's CAN server, in one process over the in-memory bus.
 wam_test(test_ctrl_app LABELS sim can hil)
 target_link_libraries(test_ctrl_app PRIVATE wam::sim)
+
+# The firmware's own task planner and sequence (firmware/include/wam/app/) against the exact one.
+wam_test(test_contact_path LABELS sim planner)
+target_link_libraries(test_contact_path PRIVATE wam::sim)
+
+# wam-ctrl is the firmware application with the host's ports: it must not carry the simulator
+# (plant, planner, virtual pucks) — and must carry the application.
+add_test(NAME wam_ctrl_links_no_simulator
+  COMMAND sh -c "s=$(nm -C \"$0\") || exit 1; echo \"$s\" | grep -q 'wam::app::ContactApp<' || { echo 'no ContactApp in wam-ctrl'; exit 1; }; if echo \"$s\" | grep -E 'wam::sim::(Plant|ContactTaskPlanner|VirtualWam|run_simulation)'; then echo 'wam-ctrl links the simulator'; exit 1; fi; echo 'wam-ctrl: the application, no simulator'"
+  $<TARGET_FILE:wam-ctrl>)
+set_tests_properties(wam_ctrl_links_no_simulator PROPERTIES LABELS "sim;cli;hil")

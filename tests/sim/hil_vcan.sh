@@ -25,7 +25,7 @@ json() { sed -n "s/.*\"$2\": *\([-0-9.eE+]*\).*/\1/p" "$1" | head -1; }
 lt() { awk -v a="$1" -v b="$2" 'BEGIN { exit !(a + 0 < b + 0) }'; }
 
 # 1. wam-ctrl with no arm on the bus: a clear error and exit status 4, not a hang.
-"$ctrl" --can "$iface" --time lockstep --reply-timeout 2000 --duration 0.1 --out "$work/noarm" >"$work/noarm.out" 2>&1
+"$ctrl" --can "$iface" --autostart --time lockstep --reply-timeout 2000 --duration 0.1 --out "$work/noarm" >"$work/noarm.out" 2>&1
 rc=$?
 [ $rc -eq 4 ] || bad "wam-ctrl without an arm: exit $rc, expected 4"
 grep -q "did not start: enumeration (GET STAT): no node answered" "$work/noarm.out" || { bad "no message naming the missing arm"; cat "$work/noarm.out"; }
@@ -35,14 +35,15 @@ rc=$?
 [ $rc -eq 4 ] || bad "wam-sim --can without a master: exit $rc, expected 4"
 grep -q "no bus master spoke on $iface" "$work/nomaster.out" || { bad "no message naming the silent bus"; cat "$work/nomaster.out"; }
 
-# 2. The paper's contact task, lockstep, 1 s at 1 kHz: 1001 ticks.
+# 2. The paper's contact task (the path alone, from rest on the plane), lockstep, 1 s at 1 kHz:
+# 1001 ticks.
 "$sim" --can "$iface" --time lockstep --wait 120 --out "$work/sim" >"$work/sim.out" 2>&1 &
 sim_pid=$!
 # wam-ctrl starts once wam-sim has bound its socket and said so (ASan under TCG is slow to start).
 i=0
 while ! grep -q "serving the WAM" "$work/sim.out" 2>/dev/null && [ $i -lt 60 ]; do sleep 1; i=$((i + 1)); done
 [ $i -lt 60 ] || bad "wam-sim --can did not start serving within 60 s"
-"$ctrl" --can "$iface" --time lockstep --reply-timeout "$timeout_us" --out "$work/ctrl" >"$work/ctrl.out" 2>&1
+"$ctrl" --can "$iface" --autostart --sequence path --time lockstep --reply-timeout "$timeout_us" --out "$work/ctrl" >"$work/ctrl.out" 2>&1
 crc=$?
 wait $sim_pid
 src=$?
@@ -64,8 +65,8 @@ lt "$(json "$cs" load_1khz)" 0.85 || bad "1 kHz load $(json "$cs" load_1khz) is 
 grep -q '"end": "the bus master put the arm idle"' "$ss" || bad "wam-sim did not see the master's shutdown"
 [ "$(json "$ss" torque_frames)" -ge 1001 ] || bad "wam-sim saw $(json "$ss" torque_frames) torque frames"
 [ "$(json "$ss" malformed)" = 0 ] || bad "wam-sim counted malformed frames"
-rows=$(($(wc -l <"$work/sim/log.csv") - 1))  # 1001 ticks + the shutdown's zero-torque frame
-[ "$rows" -eq 1002 ] || bad "wam-sim log.csv has $rows rows, expected 1002 (one per torque frame while driven)"
+rows=$(($(wc -l <"$work/sim/log.csv") - 1))  # the path's 1001 ticks, which wam-ctrl reported as its phase
+[ "$rows" -eq 1001 ] || bad "wam-sim log.csv has $rows rows, expected 1001 (one per torque frame of the path)"
 # The task through the bus: the bounds of the in-memory host-in-the-loop test (which measures
 # 3.98/1.34/5.16/1.46 mrad and 0.666 N, as the in-process wam-sim does).
 ef=$(json "$ss" force_rms_error_n)

@@ -48,6 +48,14 @@ struct Rig {
     master = std::make_unique<WamBusMaster<double>>(host, ctl, mc);
   }
 
+  // Start-up, then the start (MODE = TORQUE): what the application does on its start command.
+  app::StartupReport start() {
+    const app::StartupReport rep = master->startup();
+    if (!rep.ok()) return rep;
+    const app::StartupReport act = master->activate();
+    return act.ok() ? rep : act;
+  }
+
   // One tick of the plan at t; returns the master's view.
   app::MasterTick<double> tick(double t) {
     const TaskSample s = planner.sample(t);
@@ -65,17 +73,52 @@ TEST(BusMaster, StartsUpTheVirtualWamAsTheSpecSays) {
     EXPECT_EQ(rep.vers[static_cast<std::size_t>(k)], 200);
     EXPECT_EQ(rep.cts[static_cast<std::size_t>(k)], 4096);
     EXPECT_EQ(rep.pidx[static_cast<std::size_t>(k)], k + 1);
-    EXPECT_EQ(r.wam->motor_mode(k + 1), can::MotorMode::kTorque);
+    // Started up, the arm does not move: the pucks are IDLE until the start (activate()).
+    EXPECT_EQ(r.wam->motor_mode(k + 1), can::MotorMode::kIdle);
     EXPECT_EQ(r.wam->stat(k + 1), 2);
   }
   EXPECT_EQ(rep.ipnm[0], 2700);
   EXPECT_EQ(rep.ipnm[1], 2562);
+  EXPECT_EQ(r.master->state(), WamBusMaster<double>::State::kReady);
+  // No tick before the start; the encoders can be read.
+  EXPECT_FALSE(r.tick(0.0).ran);
+  EXPECT_EQ(r.wam->counters().torque_frames, 0);
+  Vec4d q = Vec4d::Constant(99.0);
+  ASSERT_TRUE(r.master->read_positions(q));
+  EXPECT_LT((q - r.plant->q()).cwiseAbs().maxCoeff(), 2e-3);  // within the encoders' resolution
+  const app::StartupReport act = r.master->activate();
+  ASSERT_TRUE(act.ok()) << int(act.node);
+  for (int k = 0; k < 4; ++k) EXPECT_EQ(r.wam->motor_mode(k + 1), can::MotorMode::kTorque);
   EXPECT_EQ(r.master->state(), WamBusMaster<double>::State::kRunning);
+  EXPECT_FALSE(r.master->activate().ok());  // once only, from kReady
+  EXPECT_TRUE(r.tick(0.0).ran);
+}
+
+TEST(BusMaster, ForceSensingOffAsksNoFtFrames) {
+  Rig r;
+  ASSERT_TRUE(r.start().ok());
+  r.master->set_force_sensing(false);
+  EXPECT_FALSE(r.master->force_sensing());
+  const long sent0 = r.master->counters().frames_sent, recv0 = r.master->counters().frames_received;
+  for (int k = 0; k < 10; ++k) {
+    const auto out = r.tick(k * 0.001);
+    ASSERT_TRUE(out.ran);
+    EXPECT_TRUE(out.wrench_measured.isZero());
+  }
+  // GET P and the torque frame out, the four positions in: no GET FT, no F/T frame.
+  EXPECT_EQ(r.master->counters().frames_sent - sent0, 2 * 10);
+  EXPECT_EQ(r.master->counters().frames_received - recv0, 4 * 10);
+  EXPECT_EQ(r.master->counters().missing_ft, 0);
+  r.master->set_force_sensing(true);
+  const auto out = r.tick(0.01);
+  EXPECT_TRUE(out.ran);
+  EXPECT_FALSE(out.wrench_measured.isZero());
+  EXPECT_EQ(r.master->counters().frames_sent - sent0, 2 * 10 + 3);
 }
 
 TEST(BusMaster, ClosesTheContactTaskThroughTheBus) {
   Rig r;
-  ASSERT_TRUE(r.master->startup().ok());
+  ASSERT_TRUE(r.start().ok());
   r.bus.reset_counters();
   double sq = 0.0, sf = 0.0, worst_q = 0.0;
   const int ticks = 1001;
@@ -113,7 +156,7 @@ TEST(BusMaster, ClosesTheContactTaskThroughTheBus) {
 
 TEST(BusMaster, RidesThroughDroppedFramesAndCountsThem) {
   Rig r;
-  ASSERT_TRUE(r.master->startup().ok());
+  ASSERT_TRUE(r.start().ok());
   r.bus.set_faults(BusFaults{0.01, 0.0, 0.0, 0.0, 3, 5});  // 1 % of deliveries lost
   for (int k = 0; k < 1000; ++k) r.tick(k * 0.001);
   const auto& c = r.master->counters();
@@ -130,7 +173,7 @@ TEST(BusMaster, HoldsOnceThenZeroThenIdleWhenTheArmGoesSilent) {
   BusMasterConfig mc;
   mc.max_missed_ticks = 5;
   Rig r({}, mc);
-  ASSERT_TRUE(r.master->startup().ok());
+  ASSERT_TRUE(r.start().ok());
   for (int k = 0; k < 100; ++k) ASSERT_TRUE(r.tick(k * 0.001).ran);
   r.bus.set_faults(BusFaults{1.0, 0.0, 0.0, 0.0, 3, 1});  // every delivery lost from now on
   for (int k = 100; k < 110; ++k) EXPECT_FALSE(r.tick(k * 0.001).ran);
@@ -151,7 +194,7 @@ TEST(BusMaster, OldFirmwareUsesItsOwnPropertyIds) {
   VirtualWamConfig vc;
   vc.motor_vers = 40;  // VERS < 50: P 26, T 10, CTS 30 (spec §4)
   Rig r(vc);
-  const app::StartupReport rep = r.master->startup();
+  const app::StartupReport rep = r.start();
   ASSERT_TRUE(rep.ok()) << app::startup_step_name(rep.failed_step) << " node " << int(rep.node);
   EXPECT_EQ(rep.vers[0], 40);
   // The old table has no ROLE, IPNM or PIDX (spec §4): the master assumes a motor puck, the
@@ -254,7 +297,7 @@ TEST(BusMaster, EnumerationOnAControllerThatNeverSendsEndsAndSaysSo) {
 
 TEST(BusMaster, CandumpLogOfATickParsesBack) {
   Rig r;
-  ASSERT_TRUE(r.master->startup().ok());
+  ASSERT_TRUE(r.start().ok());
   std::ostringstream log;
   r.bus.log_to(&log);
   r.tick(0.0);

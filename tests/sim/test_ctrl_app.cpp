@@ -5,10 +5,15 @@
 // and the command line.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <atomic>
+#include <cstring>
 #include <cmath>
 #include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "wam/sim/bus_recorder.h"
 #include "wam/sim/can_server.h"
@@ -34,11 +39,15 @@ struct Loop {
     bus.set_idle_hook([this] { server->step(0.0); });
     rec.log_to(&dump);
   }
-  // The paper's task is 1 s; a shorter run of it is the same path, faster (and harder).
+  // The paper's experiment (the path alone, from rest on the plane where the server starts the
+  // arm), started at once. The paper's task is 1 s; a shorter run of it is the same path,
+  // faster (and harder).
   static CtrlOptions lockstep(double duration = 1.0) {
     CtrlOptions o;
     o.iface = "membus0";
     o.realtime = false;
+    o.autostart = true;
+    o.sequence.path_only = true;
     o.task.duration_s = duration;
     return o;
   }
@@ -61,8 +70,13 @@ TEST(CtrlApp, RunsTheContactTaskThroughTheServer) {
   EXPECT_EQ(r.counters.held_ticks + r.counters.zero_torque_ticks + r.counters.unexpected_frames, 0);
   EXPECT_FALSE(r.stopped_by_master);
   // The bus from what went through the recorder: 9 frames and 835 worst-case bits per tick
-  // (spec §5: GET P, GET FT, 4 positions, 2 F/T, 1 packed torque), 83.5 % at 1 kHz.
-  EXPECT_EQ(r.tx.frames, 3 * 1001);
+  // (spec §5: GET P, GET FT, 4 positions, 2 F/T, 1 packed torque), 83.5 % at 1 kHz; besides
+  // them the application's telemetry (phase reports at the start and the end, one timing report
+  // after the first second) and the shutdown's zero torque and MODE = IDLE.
+  EXPECT_EQ(r.app.telemetry_frames, 3);
+  EXPECT_EQ(r.app.phase_changes, 1);
+  EXPECT_EQ(r.end, app::AppEnd::kDone);
+  EXPECT_EQ(r.tx.frames, 3 * 1001 + 3 + 2);
   EXPECT_EQ(r.rx.frames, 6 * 1001);
   EXPECT_DOUBLE_EQ(r.frames_per_tick, 9.0);
   EXPECT_DOUBLE_EQ(r.bits_per_tick, 835.0);
@@ -72,8 +86,12 @@ TEST(CtrlApp, RunsTheContactTaskThroughTheServer) {
   // The server: driven, then put idle by the master's shutdown.
   EXPECT_EQ(l.server->end(), ServeEnd::kMasterDone);
   const SimMetrics m = l.server->metrics();
-  EXPECT_EQ(m.ticks, 1002);  // 1001 ticks and the shutdown's zero-torque frame
-  EXPECT_EQ(lines(l.sim_csv.str()), 1003);
+  // The server scores the path phase the master reported: its 1001 ticks (not the shutdown's
+  // zero-torque frame, which comes after the phase report of the end).
+  EXPECT_TRUE(l.server->phases_reported());
+  EXPECT_TRUE(l.server->path_scored());
+  EXPECT_EQ(m.ticks, 1001);
+  EXPECT_EQ(lines(l.sim_csv.str()), 1002);
   EXPECT_EQ(lines(l.ctrl_csv.str()), 1002);
   std::printf("[ measured ] wam-ctrl -> wam-sim server, 1 s task: joint RMS %.3g %.3g %.3g %.3g mrad, force RMS %.3g N "
               "(master's view %.3g N)\n",
@@ -125,6 +143,190 @@ TEST(CtrlApp, MatchesTheInProcessSimulatorWithinTheBusQuantisation) {
     EXPECT_NEAR(m.joint_rms_error_rad(j), ref.joint_rms_error_rad(j), 0.02 * ref.joint_rms_error_rad(j) + 2e-5) << j;
   EXPECT_NEAR(m.force_rms_error_n, ref.force_rms_error_n, 0.05 * ref.force_rms_error_n + 0.01);
   EXPECT_NEAR(m.force_max_error_n, ref.force_max_error_n, 0.1 * ref.force_max_error_n + 0.05);
+}
+
+// The whole task as a user runs it, from where the server's arm rests (on the plane at the
+// path's start): up to the approach pose, down until the F/T sensor feels the plane, the path,
+// lift-off, back, hold, IDLE. The server scores the path phase the master reported.
+TEST(CtrlApp, RunsTheFullSequenceAndTheServerScoresThePath) {
+  for (const bool use_float : {false, true}) {
+    Loop l;
+    CtrlOptions o = Loop::lockstep();
+    o.sequence.path_only = false;
+    o.use_float = use_float;
+    CtrlResult r;
+    run_ctrl(l.rec, o, &l.ctrl_csv, nullptr, &r);
+    l.server->step(0.0);
+    ASSERT_TRUE(r.started) << describe_startup_failure(r.startup);
+    EXPECT_EQ(r.end, app::AppEnd::kDone) << app::app_end_name(r.end);
+    EXPECT_EQ(r.sequence, app::SequenceResult::kCompleted);
+    EXPECT_EQ(r.app.phase_changes, 8);  // approach, settle, path, lift-off, lift, back, hold, done
+    EXPECT_EQ(r.counters.complete_ticks, r.counters.ticks);
+    EXPECT_EQ(r.counters.held_ticks + r.counters.missing_position + r.counters.missing_ft, 0);
+    EXPECT_EQ(l.server->end(), ServeEnd::kMasterDone);
+    ASSERT_TRUE(l.server->path_scored());
+    const SimMetrics m = l.server->metrics();
+    EXPECT_EQ(m.ticks, 1001);  // the path's ticks only
+    // F/T frames only while force is in use: fewer than 2 per tick over the whole run.
+    const std::string csv = l.ctrl_csv.str();
+    long rows = 0, force_rows = 0;
+    for (std::size_t p = csv.find('\n'); p != std::string::npos; p = csv.find('\n', p + 1)) {
+      const std::size_t e = csv.find('\n', p + 1);
+      if (e == std::string::npos) break;
+      const std::string row = csv.substr(p + 1, e - p - 1);
+      ++rows;
+      for (const char* ph : {",approach", ",settle", ",path", ",lift-off"})
+        if (row.size() > std::strlen(ph) && row.compare(row.size() - std::strlen(ph), std::strlen(ph), ph) == 0) ++force_rows;
+    }
+    EXPECT_EQ(rows, r.counters.ticks);
+    EXPECT_EQ(r.rx.frames, 4 * rows + 2 * force_rows);
+    std::printf("[ measured ] full sequence (%s): %ld ticks (%ld with F/T), path: joint RMS %.3g %.3g %.3g %.3g mrad, "
+                "force RMS %.3g N\n",
+                use_float ? "float" : "double", rows, force_rows, 1e3 * m.joint_rms_error_rad(0),
+                1e3 * m.joint_rms_error_rad(1), 1e3 * m.joint_rms_error_rad(2), 1e3 * m.joint_rms_error_rad(3),
+                m.force_rms_error_n);
+    EXPECT_LT(m.joint_rms_error_rad.maxCoeff(), 1e-2);
+    EXPECT_LT(m.force_rms_error_n, 1.5);
+    EXPECT_FALSE(m.aborted);
+  }
+}
+
+// Without --autostart the arm waits for 'start' on stdin: an idle (or a closed stdin) first
+// means no TORQUE, ever.
+TEST(CtrlApp, TheArmMovesOnlyAfterAStartCommand) {
+  const int saved = dup(0);
+  ASSERT_GE(saved, 0);
+  auto feed = [](const char* text) {
+    int p[2];
+    ASSERT_EQ(pipe(p), 0);
+    ASSERT_EQ(write(p[1], text, std::strlen(text)), static_cast<ssize_t>(std::strlen(text)));
+    close(p[1]);
+    dup2(p[0], 0);
+    close(p[0]);
+  };
+  // Runs the 0.1 s path with `typed` on stdin and no --autostart.
+  auto run_typed = [&](const char* typed, Loop& l) {
+    CtrlOptions o = Loop::lockstep(0.1);
+    o.autostart = false;
+    feed(typed);
+    CtrlResult r;
+    run_ctrl(l.rec, o, nullptr, nullptr, &r);
+    return r;
+  };
+  {
+    Loop l;
+    const CtrlResult r = run_typed("status\nbogus\nidle\n", l);
+    EXPECT_TRUE(r.started);
+    EXPECT_EQ(r.end, app::AppEnd::kNoStart);
+    EXPECT_EQ(r.counters.ticks, 0);
+    EXPECT_EQ(l.server->wam().counters().torque_frames, 0);
+    for (int p = 1; p <= 4; ++p) EXPECT_EQ(l.server->wam().motor_mode(p), can::MotorMode::kIdle);
+  }
+  {
+    Loop l;
+    EXPECT_EQ(run_typed("", l).end, app::AppEnd::kNoStart);  // stdin closed at once
+    EXPECT_EQ(l.server->wam().counters().torque_frames, 0);
+  }
+  {
+    Loop l;
+    const CtrlResult r = run_typed("start\n", l);
+    EXPECT_EQ(r.end, app::AppEnd::kDone);
+    EXPECT_EQ(r.counters.complete_ticks, 101);
+  }
+  dup2(saved, 0);
+  close(saved);
+}
+
+// The application itself with scripted ports (the board's shell would hand it TIM2, the UART
+// and the bxCAN): a tick source that reports an overrun, a console that types commands.
+struct ScriptedTicks final : app::TickSource {
+  long calls = 0, late_at = -1;
+  std::uint32_t late_periods = 1;
+  std::uint32_t wait_next() override { return ++calls == late_at ? late_periods : 1u; }
+};
+struct NoClock final : app::Clock {
+  std::uint32_t now_us() override { return 0; }
+};
+struct ScriptedConsole final : app::Console {
+  std::string log;
+  std::vector<std::pair<long, app::Command>> script;  // (poll number, command)
+  long polls = 0;
+  void write(const char* t) override { log += t; }
+  app::Command poll() override {
+    ++polls;
+    for (const auto& [n, c] : script)
+      if (n == polls) return c;
+    return app::Command::kNone;
+  }
+};
+
+TEST(ContactAppPorts, AnOverrunOfMaxLatePeriodsStopsTheTaskSafely) {
+  Loop l;
+  ScriptedTicks ticks;
+  ticks.late_at = 300;      // the 300th wait: 6 periods passed
+  ticks.late_periods = 6;
+  NoClock clock;
+  ScriptedConsole console;
+  console.script = {{1, app::Command::kStart}};
+  app::AppConfig ac;
+  ac.sequence.path_only = true;
+  ac.max_late_periods = 5;
+  app::ContactApp<float> a(l.host, ticks, clock, console, ac);
+  EXPECT_EQ(a.run(nullptr), app::AppEnd::kLate);
+  l.server->step(0.0);
+  EXPECT_EQ(a.counters().missed_deadlines, 5);
+  EXPECT_LT(a.counters().ticks, 300);
+  for (int p = 1; p <= 4; ++p) EXPECT_EQ(l.server->wam().motor_mode(p), can::MotorMode::kIdle);
+  EXPECT_TRUE(l.server->wam().held_joint_torque().isZero());
+  EXPECT_NE(console.log.find("the control loop overran its period; zero torque and MODE = IDLE sent"), std::string::npos)
+      << console.log;
+}
+
+TEST(ContactAppPorts, ConsoleCommandsStatusUnknownAndIdleMidTask) {
+  Loop l;
+  ScriptedTicks ticks;
+  NoClock clock;
+  ScriptedConsole console;
+  console.script = {{1, app::Command::kStatus}, {2, app::Command::kUnknown}, {3, app::Command::kStart},
+                    {40, app::Command::kStatus}, {100, app::Command::kIdle}};
+  app::AppConfig ac;
+  ac.idle_when_done = false;  // as on the board: only the command ends it
+  app::ContactApp<float> a(l.host, ticks, clock, console, ac);
+  EXPECT_EQ(a.run(nullptr), app::AppEnd::kIdleCommand);
+  l.server->step(0.0);
+  EXPECT_EQ(a.counters().ticks, 100 - 3 - 1);  // polls 4..99 ran a tick each
+  for (int p = 1; p <= 4; ++p) EXPECT_EQ(l.server->wam().motor_mode(p), can::MotorMode::kIdle);
+  for (const char* line : {"wam-app: ready, waiting for 'start'", "wam-app: unknown command (start, idle, status)",
+                           "wam-app: TORQUE: running the contact task", "wam-app: tick 0: move to approach",
+                           "wam-app: status: tick 36, move to approach", "wam-app: stopped by an idle command"})
+    EXPECT_NE(console.log.find(line), std::string::npos) << line << "\n" << console.log;
+}
+
+TEST(ContactAppPorts, ParseCommandAndLineReader) {
+  using app::Command;
+  EXPECT_EQ(app::parse_command("start"), Command::kStart);
+  EXPECT_EQ(app::parse_command("  idle \t"), Command::kIdle);
+  EXPECT_EQ(app::parse_command("stop"), Command::kIdle);
+  EXPECT_EQ(app::parse_command("status"), Command::kStatus);
+  EXPECT_EQ(app::parse_command(""), Command::kNone);
+  EXPECT_EQ(app::parse_command("   "), Command::kNone);
+  EXPECT_EQ(app::parse_command("starts"), Command::kUnknown);
+  EXPECT_EQ(app::parse_command("sta"), Command::kUnknown);
+  app::LineReader r;
+  for (char ch : std::string("sta")) EXPECT_EQ(r.feed(ch), Command::kNone);
+  EXPECT_EQ(r.feed('r'), Command::kNone);
+  EXPECT_EQ(r.feed('t'), Command::kNone);
+  EXPECT_EQ(r.feed('\r'), Command::kStart);
+  EXPECT_EQ(r.feed('\n'), Command::kNone);  // CR LF: one line
+  const std::string longline(100, 'x');
+  for (char ch : longline) r.feed(ch);
+  EXPECT_EQ(r.feed('\n'), Command::kUnknown);  // too long: refused whole
+  for (char ch : std::string("idle\n")) {
+    const Command c = r.feed(ch);
+    if (ch == '\n') {
+      EXPECT_EQ(c, Command::kIdle);
+    }
+  }
 }
 
 TEST(CtrlApp, FloatCoreRunsTheSameTask) {
@@ -244,13 +446,23 @@ TEST(CtrlApp, RealTimePacingMeasuresPeriodsAndJitter) {
   CtrlOptions o = Loop::lockstep(0.1);
   o.realtime = true;
   o.rate_hz = 500.0;
+  o.max_late_periods = 100000;  // this test measures the pacing; the late stop has its own test
   CtrlResult r;
   run_ctrl(l.rec, o, nullptr, nullptr, &r);
   ASSERT_TRUE(r.started);
-  EXPECT_EQ(r.counters.complete_ticks, 51);
-  EXPECT_EQ(r.period_us.n, 50);
-  EXPECT_EQ(r.jitter_us.n, 50);
-  EXPECT_EQ(r.late_us.n, 51);
+  // Real time: a tick that overruns its period costs the task those periods (its time follows
+  // the clock), so on a loaded machine fewer than 51 ticks run; the periods add up either way.
+  EXPECT_EQ(r.end, app::AppEnd::kDone);
+  EXPECT_EQ(r.counters.complete_ticks, r.counters.ticks);
+  if (r.app.missed_deadlines == 0) {
+    EXPECT_EQ(r.counters.ticks, 51);
+  } else {  // the last skip may step past the path's end by up to max_late_periods − 1
+    EXPECT_GE(r.counters.ticks + r.app.missed_deadlines, 51);
+    EXPECT_LE(r.counters.ticks + r.app.missed_deadlines, 51 + 4);
+  }
+  EXPECT_EQ(r.period_us.n, r.counters.ticks - 1);
+  EXPECT_EQ(r.jitter_us.n, r.counters.ticks - 1);
+  EXPECT_EQ(r.late_us.n, r.counters.ticks);
   EXPECT_LE(r.period_us.min, r.period_us.p50);
   EXPECT_LE(r.period_us.p50, r.period_us.p99);
   EXPECT_LE(r.period_us.p99, r.period_us.max);
@@ -368,7 +580,7 @@ TEST(CtrlCli, DefaultsAndEveryOption) {
   CtrlOptions a;
   ASSERT_TRUE(parse_ctrl_cli({"--duration", "0.4", "--task", "long", "--can", "can1", "--rate", "500", "--float",
                               "--time", "lockstep", "--reply-timeout", "900", "--max-missed", "7", "--no-ft", "--out",
-                              "x", "--candump", "y.log", "--no-log", "--quiet"},
+                              "x", "--candump", "y.log", "--no-log", "--quiet", "--autostart", "--sequence", "path"},
                              &a, &e))
       << e;
   EXPECT_DOUBLE_EQ(a.task.duration_s, 0.4);  // --duration wins over --task in any order
@@ -382,10 +594,14 @@ TEST(CtrlCli, DefaultsAndEveryOption) {
   EXPECT_EQ(a.candump_path, "y.log");
   EXPECT_FALSE(a.write_log);
   EXPECT_TRUE(a.quiet);
+  EXPECT_TRUE(a.autostart);
+  EXPECT_TRUE(a.sequence.path_only);
+  EXPECT_FALSE(d.autostart);  // the arm moves only after 'start' unless told otherwise
+  EXPECT_FALSE(d.sequence.path_only);
   CtrlOptions h;
   ASSERT_TRUE(parse_ctrl_cli({"--help", "--bogus"}, &h, &e));
   EXPECT_TRUE(h.help);
-  for (const char* flag : {"--can", "--task", "--duration", "--rate", "--float", "--time", "--reply-timeout",
+  for (const char* flag : {"--can", "--max-late", "--autostart", "--sequence", "--task", "--duration", "--rate", "--float", "--time", "--reply-timeout",
                            "--max-missed", "--no-ft", "--out", "--candump", "--no-candump", "--no-log", "--quiet",
                            "--help", "Exit status"})
     EXPECT_NE(ctrl_usage().find(flag), std::string::npos) << flag;
@@ -400,6 +616,7 @@ TEST(CtrlCli, RejectsBadFlagsAndValues) {
       {"--can", "vcan0", "--time", "now"}, {"--can", "vcan0", "--reply-timeout", "0"},
       {"--can", "vcan0", "--max-missed", "1"}, {"--can", "vcan0", "--task", "short"},
       {"--can", "vcan0", "--out", ""},     {"--can", "vcan0", "--candump", ""},
+      {"--can", "vcan0", "--sequence", "half"}, {"--can", "vcan0", "--max-late", "1"},
   };
   for (const auto& c : cases) {
     CtrlOptions o;

@@ -124,7 +124,8 @@ TEST_F(Vcan, BusMasterDrivesTheVirtualWamOverVcan) {
   // CI. Lockstep pucks do not advance without a torque frame, so waiting long costs only time.
   mc.reply_timeout_us = 2000000;
   app::WamBusMaster<double> master(*host, ctl, mc);
-  const app::StartupReport rep = master.startup();
+  app::StartupReport rep = master.startup();
+  if (rep.ok()) rep = master.activate();
   bool ran_all = rep.ok();
   int ticks = 0;
   double worst = 0.0;

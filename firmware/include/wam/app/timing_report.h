@@ -50,3 +50,41 @@ constexpr bool decode_timing_report(const can::CanFrame& f, TimingReport& r) noe
 }
 
 }  // namespace wam::app
+
+namespace wam::app {
+
+// The application's task phase on the bus, at every phase change: from the host (node 0) to node
+// 30, which no WAM node has either, so the pucks ignore it; a simulator (wam-sim's server) reads
+// it to score the paper's part of the task, and candump shows it:
+//   id 0x01E, 6 bytes: phase (task_sequence.h's Phase), result (SequenceResult), the tick the
+//   phase begins at (uint32 little-endian, counted from the first TORQUE tick).
+inline constexpr std::uint8_t kPhaseReportNode = 30;
+inline constexpr std::uint16_t kPhaseReportId = can::make_id(can::node::kHost, kPhaseReportNode, false);
+static_assert(kPhaseReportId == 0x01E);
+
+struct PhaseReport {
+  std::uint8_t phase = 0, result = 0;
+  std::uint32_t tick = 0;
+};
+
+constexpr can::CanFrame encode_phase_report(const PhaseReport& r) noexcept {
+  can::CanFrame f;
+  f.id = kPhaseReportId;
+  f.dlc = 6;
+  f.data[0] = r.phase;
+  f.data[1] = r.result;
+  for (int i = 0; i < 4; ++i) f.data[static_cast<std::size_t>(2 + i)] = static_cast<std::uint8_t>(r.tick >> (8 * i));
+  return f;
+}
+
+// False (r untouched) unless f is a phase report.
+constexpr bool decode_phase_report(const can::CanFrame& f, PhaseReport& r) noexcept {
+  if (f.id != kPhaseReportId || f.dlc != 6 || f.rtr || f.error || f.extended) return false;
+  r.phase = f.data[0];
+  r.result = f.data[1];
+  r.tick = 0;
+  for (int i = 0; i < 4; ++i) r.tick |= static_cast<std::uint32_t>(f.data[static_cast<std::size_t>(2 + i)]) << (8 * i);
+  return true;
+}
+
+}  // namespace wam::app

@@ -8,13 +8,17 @@
 //   2. wake each motor puck found (SET STAT = 2), then poll STAT until it reads 2 (ready);
 //   3. read VERS, ROLE, CTS, IPNM, PIDX of each puck (the property ids by VERS), check ROLE
 //      is a motor puck and PIDX = its id, configure the unit conversion from CTS and IPNM;
-//   4. broadcast MODE = IDLE, then (standing in for the safety module's Activate) MODE = TORQUE.
+//   4. broadcast MODE = IDLE: the arm is ready (state kReady) and does not move.
 // Every step names what failed (a missing puck, a wrong role, a firmware version without a
-// property table, no answer) in the returned StartupReport.
+// property table, no answer) in the returned StartupReport. Then, and only on the
+// application's explicit start (a command: a robot must not move at power-up), activate()
+// broadcasts MODE = TORQUE (standing in for the safety module's Activate) and reads it back.
+// read_positions() reads the encoders once, without commanding anything (kReady or kRunning).
 //
 // One control tick:
-//   send GET P to the WAM group (0x404) and GET FT to the F/T sensor (node 8), then collect
-//   the four position replies and the two F/T frames; convert counts → q, estimate q̇
+//   send GET P to the WAM group (0x404) and, while force sensing is on (set_force_sensing: the
+//   application turns it on only while force control is active), GET FT to the F/T sensor
+//   (node 8), then collect the four position replies and the two F/T frames; convert counts → q, estimate q̇
 //   (sensing.h), f̂c from the F/T reading; run the core's tick; send one packed-torque frame.
 // Deadlines: if a reply is missing the master re-sends the last torque frame (holds it for at
 // most one tick); from the second missed tick on it commands zero torque, and after
@@ -40,7 +44,7 @@ struct BusMasterConfig {
   double velocity_cutoff_rad_s = 180.0;  // libbarrett's filter (spec sheet §2)
 };
 
-enum class StartupStep : std::uint8_t { kOk, kEnumerate, kWake, kReadProperties, kCheckPuck, kSetMode, kSend };
+enum class StartupStep : std::uint8_t { kOk, kEnumerate, kWake, kReadProperties, kCheckPuck, kSetMode, kSend, kReadPosition };
 
 struct StartupReport {
   StartupStep failed_step = StartupStep::kOk;
@@ -61,6 +65,7 @@ constexpr const char* startup_step_name(StartupStep s) noexcept {
     case StartupStep::kCheckPuck: return "checking ROLE and PIDX";
     case StartupStep::kSetMode: return "setting MODE";
     case StartupStep::kSend: return "sending on the bus";
+    case StartupStep::kReadPosition: return "reading the positions (GET P)";
   }
   return "?";
 }
@@ -94,10 +99,12 @@ template <typename S>
 class WamBusMaster {
  public:
   static constexpr int Q = wam4::kJoints;
-  enum class State : std::uint8_t { kUninitialised, kRunning, kStopped };
+  // kReady: started up, pucks IDLE. kRunning: TORQUE, ticking. kStopped: IDLE again (shutdown,
+  // deadline stop or a failed step).
+  enum class State : std::uint8_t { kUninitialised, kReady, kRunning, kStopped };
 
   WamBusMaster(can::CanTransport& bus, HybridController<S>& controller, const BusMasterConfig& cfg)
-      : bus_(bus), ctl_(controller), cfg_(cfg) {
+      : bus_(bus), ctl_(controller), cfg_(cfg), sense_ft_(cfg.use_force_sensor) {
     vel_.configure(sc<S>(cfg.velocity_cutoff_rad_s), controller.config().period_s);
   }
 
@@ -160,21 +167,61 @@ class WamBusMaster {
     }
     if (!units_.configure(make_wam4_transmission<S>(), units))
       return fail(r, StartupStep::kCheckPuck, 0, can::ProtocolStatus::kValueOutOfRange);
-    // 4. IDLE, then TORQUE, to all WAM pucks.
-    if (!set_group(can::group::kAllWamPucks, mode_id_, static_cast<std::int32_t>(can::MotorMode::kIdle)) ||
-        !set_group(can::group::kAllWamPucks, mode_id_, static_cast<std::int32_t>(can::MotorMode::kTorque)))
+    // 4. IDLE to all WAM pucks.
+    if (!set_group(can::group::kAllWamPucks, mode_id_, static_cast<std::int32_t>(can::MotorMode::kIdle)))
       return fail(r, StartupStep::kSetMode, 0, can::ProtocolStatus::kOk);
+    state_ = State::kReady;
+    return r;
+  }
+
+  // The encoders once (GET P to the WAM group, the four replies), as joint angles. kReady or
+  // kRunning; commands nothing. False (q untouched) when a reply is missing.
+  bool read_positions(Vec<S, Q>& q) {
+    if (state_ != State::kReady && state_ != State::kRunning) return false;
+    if (!send(can::encode_get_position(p_id_).value)) return false;
+    std::array<std::int32_t, 4> counts{};
+    std::uint32_t have = 0;
+    collect(0xFu, have, [&](const can::CanFrame& f) { take_position(f, counts, have); });
+    if ((have & 0xFu) != 0xFu) return false;
+    q = units_.counts_to_joint(counts);
+    return true;
+  }
+
+  // MODE = TORQUE to all WAM pucks, read back from each; from kReady only (in any other state it
+  // changes nothing and reports kSetMode). On failure the pucks are put IDLE again and the
+  // master stops; the report says which puck did not follow.
+  StartupReport activate() {
+    StartupReport r;
+    if (state_ != State::kReady) {  // not started up, already running, or stopped: no change
+      r.failed_step = StartupStep::kSetMode;
+      return r;
+    }
+    const std::uint8_t required[] = {can::node::kPuck1, can::node::kPuck2, can::node::kPuck3, can::node::kPuck4};
+    bool ok = set_group(can::group::kAllWamPucks, mode_id_, static_cast<std::int32_t>(can::MotorMode::kTorque));
+    std::uint8_t bad = 0;
     for (std::uint8_t id : required) {
       std::int32_t mode = -1;
-      if (get_property(id, mode_id_, mode) != can::ProtocolStatus::kOk ||
-          mode != static_cast<std::int32_t>(can::MotorMode::kTorque))
-        return fail(r, StartupStep::kSetMode, id, can::ProtocolStatus::kOk);
+      if (ok && (get_property(id, mode_id_, mode) != can::ProtocolStatus::kOk ||
+                 mode != static_cast<std::int32_t>(can::MotorMode::kTorque))) {
+        ok = false;
+        bad = id;
+      }
+    }
+    if (!ok) {
+      set_group(can::group::kAllWamPucks, mode_id_, static_cast<std::int32_t>(can::MotorMode::kIdle));
+      return fail(r, StartupStep::kSetMode, bad, can::ProtocolStatus::kOk);
     }
     vel_.reset();
+    missed_ = 0;
     state_ = State::kRunning;
     last_torque_ = zero_torque_frame();
     return r;
   }
+
+  // Whether the next ticks ask the F/T sensor (only with use_force_sensor configured). Off, the
+  // measured wrench is zero and no F/T frame is requested or awaited.
+  void set_force_sensing(bool on) { sense_ft_ = on && cfg_.use_force_sensor; }
+  bool force_sensing() const { return sense_ft_; }
 
   // One control tick with the desired trajectory and wrench (the TickInput's desired fields).
   MasterTick<S> tick(const Vec<S, Q>& qd, const Vec<S, Q>& dqd, const Vec<S, Q>& ddqd, const Vec6<S>& wrench_desired) {
@@ -182,22 +229,20 @@ class WamBusMaster {
     if (state_ != State::kRunning) return out;
     ++counters_.ticks;
     // Requests: positions from the WAM group, then the F/T sensor.
+    const bool ft = sense_ft_;
     bool sent = send(can::encode_get_position(p_id_).value);
-    if (cfg_.use_force_sensor) sent = send(can::encode_get_ft().value) && sent;
+    if (ft) sent = send(can::encode_get_ft().value) && sent;
     // Replies.
     std::array<std::int32_t, 4> counts{};
     std::uint32_t have = 0;
-    const std::uint32_t want = 0xFu | (cfg_.use_force_sensor ? 0x30u : 0u);
+    const std::uint32_t want = 0xFu | (ft ? 0x30u : 0u);
     Vec3<S> force = Vec3<S>::Zero(), moment = Vec3<S>::Zero();
     collect(want, have, [&](const can::CanFrame& f) {
       const can::IdFields id = can::decode_id(f.id);
       if (id.is_group && id.receiver_or_group == can::group::kPosition) {
-        const auto p = can::decode_position_reply(f);
-        if (!p.ok()) return count_bad(p.status);
-        const auto k = static_cast<std::size_t>(p.value.sender - 1);
-        if (have & (1u << k)) return count_unexpected();  // a duplicate
-        counts[k] = p.value.motor_counts;
-        have |= 1u << k;
+        take_position(f, counts, have);
+      } else if (!ft) {
+        count_unexpected();
       } else if (id.is_group && (id.receiver_or_group == can::group::kFtForce || id.receiver_or_group == can::group::kFtTorque)) {
         const auto r = can::decode_ft_reply(f);
         if (!r.ok()) return count_bad(r.status);
@@ -213,7 +258,7 @@ class WamBusMaster {
     if (!sent || (have & want) != want) {
       for (int k = 0; k < 4; ++k)
         if (!(have & (1u << k))) ++counters_.missing_position;
-      if (cfg_.use_force_sensor) counters_.missing_ft += ((have & 0x10u) ? 0 : 1) + ((have & 0x20u) ? 0 : 1);
+      if (ft) counters_.missing_ft += ((have & 0x10u) ? 0 : 1) + ((have & 0x20u) ? 0 : 1);
       miss(out);
       return out;
     }
@@ -221,7 +266,7 @@ class WamBusMaster {
     out.q = units_.counts_to_joint(counts);
     vel_.update(out.q);
     out.dq = vel_.velocity();
-    if (cfg_.use_force_sensor) {
+    if (ft) {
       const ForwardKinematics<S, Q> fk = forward_kinematics(ctl_.model(), out.q);
       out.wrench_measured = contact_wrench_from_ft(fk.tool.R, force, moment);
     }
@@ -280,6 +325,19 @@ class WamBusMaster {
   }
 
   void count_bad(can::ProtocolStatus) { ++counters_.malformed_frames; }
+
+  // A position reply (group 3) into counts/have (bit k: puck k+1); a duplicate or a malformed
+  // reply is counted instead.
+  void take_position(const can::CanFrame& f, std::array<std::int32_t, 4>& counts, std::uint32_t& have) {
+    const can::IdFields id = can::decode_id(f.id);
+    if (!id.is_group || id.receiver_or_group != can::group::kPosition) return count_unexpected();
+    const auto p = can::decode_position_reply(f);
+    if (!p.ok()) return count_bad(p.status);
+    const auto k = static_cast<std::size_t>(p.value.sender - 1);
+    if (have & (1u << k)) return count_unexpected();  // a duplicate
+    counts[k] = p.value.motor_counts;
+    have |= 1u << k;
+  }
   void count_unexpected() { ++counters_.unexpected_frames; }
 
   // Receives until every bit of `want` is in `have` or a receive times out; each frame goes to
@@ -412,6 +470,7 @@ class WamBusMaster {
   std::uint8_t p_id_ = can::kPIdV175, t_id_ = can::kTIdV175, mode_id_ = 8;
   can::CanFrame last_torque_{};
   int missed_ = 0;
+  bool sense_ft_ = true;
   BusMasterCounters counters_;
 };
 

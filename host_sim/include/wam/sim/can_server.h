@@ -5,7 +5,9 @@
 // The log and the summary are those of wam-sim: one log.csv row per accepted packed-torque
 // frame (the plant's true state when the frame arrived, the commanded joint torque, the true
 // contact force), the desired values from the same task's planner at the plan time, counted
-// from the first torque frame. The run ends when the master has driven the arm and then put it
+// from the first torque frame — or, when the master reports its task phases on the bus (the
+// firmware application does: timing_report.h's phase report), from the first torque frame of
+// its path phase, and the metrics then score that phase only (the paper's part of the task). The run ends when the master has driven the arm and then put it
 // IDLE again (its shutdown or its deadline stop), when the torque watchdog trips, or when the
 // plant diverges.
 #pragma once
@@ -35,6 +37,9 @@ class VirtualWamServer {
   int step(double now_s);
 
   ServeEnd end() const { return end_; }
+  // Whether the master reported phases, and whether its path phase was scored (begun, ended).
+  bool phases_reported() const { return phased_; }
+  bool path_scored() const { return scoring_done_; }
   bool master_seen() const { return wam_->counters().frames_received > 0; }
   bool torque_seen() const { return torque_seen_; }
   const VirtualWam& wam() const { return *wam_; }
@@ -46,6 +51,7 @@ class VirtualWamServer {
  private:
   VirtualWamServer(const SimConfig& c, TimeMode mode, can::CanTransport& port, std::ostream* csv);
   void on_torque();
+  void on_other_frame(const can::CanFrame& f);
 
   SimConfig cfg_;
   TimeMode mode_;
@@ -55,6 +61,10 @@ class VirtualWamServer {
   std::ostream* csv_;
   MetricsAccumulator acc_;
   bool torque_seen_ = false;
+  // Phase reports: scoring waits for the path phase (phased_), starts at its first torque frame
+  // (path_pending_) and stops at the next phase (scoring_done_).
+  bool phased_ = false, path_pending_ = false, scoring_ = false, scoring_done_ = false;
+  double t_path_ = 0.0;
   double t_first_torque_ = 0.0;
   ServeEnd end_ = ServeEnd::kRunning;
   std::string abort_reason_;

@@ -4,6 +4,10 @@
 // on it while the arm swings back and forth about the base-to-tip axis (3 motion DOF: x, y,
 // swing; 1 force DOF: z), with a desired normal force that fluctuates within 2–18 N.
 //
+// This is the simulator's reference planner: exact to 1e-13 at every sample (Newton on every
+// call). The firmware's ContactPath<S> (wam/app/contact_path.h) shares its geometry and
+// interpolates a few knots per tick instead; test_contact_path.cpp holds it to this one.
+//
 // The desired joint trajectory is planned on the constraint manifold: at every t, qd(t) solves
 // the 4-DOF inverse kinematics  p(qd) = p_path(t),  ψ(qd) = ψ_path(t)  (ψ = swing_angle below),
 // so that Njᵀ q̇d = 0 and Eq. 53 (Njᵀ q̈d + Ṅjᵀ q̇d = 0) hold to numerical precision, and the
@@ -13,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "wam/app/contact_path.h"
 #include "wam/core/robot_model.h"
 #include "wam/core/types.h"
 
@@ -23,26 +28,10 @@ using Vec3d = Eigen::Vector3d;
 using Vec4d = Vec<double, 4>;
 using Vec6d = Vec<double, 6>;
 
-// Everything that defines the task. Units SI, angles in rad, base frame (z up, at the shoulder).
-struct TaskSpec {
-  double duration_s = 1.0;          // the path is traversed once in this time, from rest to rest
-  double plane_z_m = 0.0;           // height of the horizontal plane (normal +z)
-  Vec2d path_start{0.0, 0.0};       // x, y of the tip at t = 0 (on the plane)
-  Vec2d path_end{0.0, 0.0};         // x, y of the tip at t = duration
-  double path_width_m = 0.0;        // S amplitude, perpendicular to start→end
-  double swing_center_rad = 0.0;    // ψ at t = 0 and t = duration
-  double swing_amplitude_rad = 0.0; // back-and-forth swing about the base-to-tip axis
-  int swing_cycles = 1;             // full back-and-forth cycles over the path
-  double force_mean_n = 10.0;       // desired normal force (pushing on the plane, > 0) ...
-  double force_amplitude_n = 8.0;   // ... fluctuating within mean ± amplitude:
-                                    // α_d = mean + amplitude·g(t/T), g a fixed smooth profile in
-                                    // [−1, 1] that reaches ±1 and is 0 at both ends (planner.cpp)
-  // The project's default: the paper's 1 s task on the WAM-4 (geometry chosen and verified in
-  // planner.cpp: within joint limits with margin, away from singularities, within the torque
-  // limits). `long_task()` is the same path at a slower pace (duration 5 s).
-  static TaskSpec paper_default();
-  static TaskSpec long_task();
-};
+// Everything that defines the task (the firmware's own: wam/app/contact_path.h, where the
+// default geometry is explained). `paper_default()` is the paper's 1 s task on the WAM-4,
+// `long_task()` the same path in 5 s.
+using TaskSpec = app::ContactTaskSpec;
 
 // One sample of the plan at time t.
 struct TaskSample {

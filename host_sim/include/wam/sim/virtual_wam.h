@@ -136,6 +136,9 @@ class VirtualWam {
   // lockstep advances time: the plant is at the state the frame answers (wam-sim --can logs
   // one row here). Not called for frames that found a puck idle.
   void set_torque_observer(std::function<void()> f) { on_torque_ = std::move(f); }
+  // Called for every well-formed frame from the host to a node the WAM does not have (such as
+  // the firmware's timing and phase reports, timing_report.h), before it is counted as not ours.
+  void set_other_frame_observer(std::function<void(const can::CanFrame&)> f) { on_other_ = std::move(f); }
 
   // ---- state, read-only ----
   double time() const { return t_; }
@@ -212,6 +215,7 @@ class VirtualWam {
   VirtualWamCounters counters_;
   VirtualWamFaults faults_;
   std::function<void()> on_torque_;
+  std::function<void(const can::CanFrame&)> on_other_;
   std::array<NoiseSource, 4> drive_noise_;
   Vec4d noise_sample_ = Vec4d::Zero();
   long noise_period_ = -1;  // the control period noise_sample_ belongs to

@@ -1,0 +1,485 @@
+// The firmware application: everything between "the bus is up" and "the arm is idle", the same
+// code on the board (board/stm32f4/firmware_main.cpp) and in wam-ctrl (host_sim/ctrl_app.cpp).
+// A shell supplies the hardware (or the host's stand-ins) through four small interfaces:
+//   can::CanTransport  the bus (bxCAN, SocketCAN, the in-memory bus, SLCAN)
+//   TickSource         the pacing: TIM2 on the board; CLOCK_MONOTONIC deadlines or lockstep on
+//                      the host. wait_next() returns how many periods passed since the last call
+//   Clock              microseconds (and, on silicon, core cycles) to time each tick's work
+//   Console            the log sink (one line per call) and the command source (start, idle,
+//                      status: the UART on the board, stdin or --autostart on the host)
+//
+// run():
+//   1. plan the task (task_sequence.h) — a task that cannot be planned never starts the arm;
+//   2. start up the arm (wam_bus_master.h): enumerate, wake, properties; pucks IDLE;
+//   3. wait for the start command: the arm never enters TORQUE at power-up;
+//   4. read the encoders (where the arm was found), MODE = TORQUE, then one tick per period:
+//      the sequence's reference → the master's tick (GET P, GET FT while force is in use, the
+//      core, one packed-torque frame) → the sequence's touch-down and phase checks;
+//   5. the end: the task done and `idle_when_done`, an idle command, the master's deadline stop
+//      (missing replies), or missed deadlines of the pacing: zero torque, MODE = IDLE.
+// Telemetry: a line at every phase change and once a second; the same on the bus (timing
+// report once a second, phase report at each phase change: timing_report.h).
+#pragma once
+
+#include <cstdint>
+#include <type_traits>
+
+#include "wam/app/task_sequence.h"
+#include "wam/app/timing_report.h"
+#include "wam/app/wam_bus_master.h"
+#include "wam/core/hybrid_controller.h"
+
+namespace wam::app {
+
+enum class Command : std::uint8_t { kNone, kStart, kIdle, kStatus, kUnknown };
+
+// A console line as a command: "start", "idle" (or "stop"), "status"; leading and trailing
+// blanks ignored; an empty line is kNone, anything else kUnknown.
+inline Command parse_command(const char* line) {
+  while (*line == ' ' || *line == '\t') ++line;
+  const char* end = line;
+  while (*end) ++end;
+  while (end > line && (end[-1] == ' ' || end[-1] == '\t')) --end;
+  auto is = [&](const char* w) {
+    const char* p = line;
+    while (*w && p < end && *p == *w) ++p, ++w;
+    return *w == 0 && p == end;
+  };
+  if (end == line) return Command::kNone;
+  if (is("start")) return Command::kStart;
+  if (is("idle") || is("stop")) return Command::kIdle;
+  if (is("status")) return Command::kStatus;
+  return Command::kUnknown;
+}
+
+// Assembles console characters into lines (CR, LF or both end one); a line longer than the
+// buffer is discarded whole (kUnknown), never split into commands.
+class LineReader {
+ public:
+  // The command a completed line holds, or kNone while a line is still coming.
+  Command feed(char ch) {
+    if (ch == '\r' || ch == '\n') {
+      const bool was_long = overflow_;
+      buf_[n_] = 0;
+      n_ = 0;
+      overflow_ = false;
+      return was_long ? Command::kUnknown : parse_command(buf_);
+    }
+    if (n_ < kCap - 1) buf_[n_++] = ch;
+    else overflow_ = true;
+    return Command::kNone;
+  }
+
+ private:
+  static constexpr int kCap = 32;
+  char buf_[kCap] = {};
+  int n_ = 0;
+  bool overflow_ = false;
+};
+
+class TickSource {
+ public:
+  // Blocks until the next tick is due; returns the periods that passed since the previous call
+  // (1 on time; k > 1 after k − 1 missed deadlines). The first call returns 1.
+  virtual std::uint32_t wait_next() = 0;
+
+ protected:
+  ~TickSource() = default;
+};
+
+class Clock {
+ public:
+  virtual std::uint32_t now_us() = 0;
+  virtual std::uint32_t cycles() { return 0; }  // core cycles where there is a counter (DWT), else 0
+  virtual bool has_cycles() const { return false; }
+
+ protected:
+  ~Clock() = default;
+};
+
+class Console {
+ public:
+  virtual void write(const char* text) = 0;  // never blocks for long (a ring that drops when full)
+  virtual Command poll() = 0;               // the next command typed, or kNone
+
+ protected:
+  ~Console() = default;
+};
+
+// A line of text built without printf (no heap, no double): fixed buffer, truncated when full.
+class Line {
+ public:
+  Line& operator<<(const char* s) {
+    while (*s && n_ < kCap - 1) buf_[n_++] = *s++;
+    buf_[n_] = 0;
+    return *this;
+  }
+  Line& operator<<(long v) {
+    char tmp[24];
+    int k = 0;
+    const bool neg = v < 0;
+    unsigned long u = neg ? 0ul - static_cast<unsigned long>(v) : static_cast<unsigned long>(v);
+    do {
+      tmp[k++] = static_cast<char>('0' + u % 10u);
+      u /= 10u;
+    } while (u && k < 23);
+    if (neg) tmp[k++] = '-';
+    while (k && n_ < kCap - 1) buf_[n_++] = tmp[--k];
+    buf_[n_] = 0;
+    return *this;
+  }
+  Line& operator<<(int v) { return *this << static_cast<long>(v); }
+  Line& operator<<(unsigned v) { return *this << static_cast<long>(v); }
+  // v with `decimals` (0..4) digits after the point, from a float (no double on the M4F).
+  template <typename S>
+  Line& fixed(S v, int decimals) {
+    static_assert(std::is_floating_point<S>::value, "Line::fixed takes float or double");
+    long scale = 1;
+    for (int i = 0; i < decimals; ++i) scale *= 10;
+    if (!isfinite_<S>(v)) return *this << "nan";
+    const S scaled = v * static_cast<S>(scale);
+    const S lim = sc<S>(2.0e9);
+    if (scaled > lim || scaled < -lim) return *this << "big";
+    long x = static_cast<long>(scaled + (scaled < S(0) ? S(-0.5) : S(0.5)));
+    if (x < 0) {
+      *this << "-";
+      x = -x;
+    }
+    *this << x / scale;
+    if (decimals > 0) {
+      *this << ".";
+      char d[8];
+      long f = x % scale;
+      for (int i = decimals - 1; i >= 0; --i, f /= 10) d[i] = static_cast<char>('0' + f % 10);
+      d[decimals] = 0;
+      *this << d;
+    }
+    return *this;
+  }
+  const char* c_str() const { return buf_; }
+
+ private:
+  static constexpr int kCap = 160;
+  char buf_[kCap] = {};
+  int n_ = 0;
+};
+
+struct AppConfig {
+  ContactTaskSpec task = ContactTaskSpec::paper_default();
+  SequenceConfig sequence;
+  BusMasterConfig master;
+  double rate_hz = 1000.0;
+  bool idle_when_done = true;         // false: hold at the end until an idle command
+  std::uint32_t max_late_periods = 5; // a pacing overrun of this many periods stops the task
+  std::uint32_t start_wait_ticks = 0; // give up waiting for the start command after this many (0: never)
+  bool bus_telemetry = true;          // the timing and phase reports on the bus
+};
+
+enum class AppEnd : std::uint8_t {
+  kNone,
+  kDone,            // the task ran to the end (kDone and idle_when_done)
+  kNoContact,       // the approach found no plane; the arm was moved back, then put IDLE
+  kIdleCommand,     // stopped by an idle command
+  kDeadlineStop,    // the master stopped: replies missing for max_missed_ticks ticks
+  kLate,            // the pacing overran by max_late_periods
+  kPlanFailed,      // the task cannot be planned (the arm was not started)
+  kStartupFailed,   // the arm did not start up
+  kNoStart,         // no start command came (or an idle command did first)
+  kActivateFailed,  // reading the pose or MODE = TORQUE failed
+};
+
+constexpr const char* app_end_name(AppEnd e) noexcept {
+  switch (e) {
+    case AppEnd::kNone: return "running";
+    case AppEnd::kDone: return "the task ran to the end";
+    case AppEnd::kNoContact: return "no contact: the approach did not find the plane";
+    case AppEnd::kIdleCommand: return "stopped by an idle command";
+    case AppEnd::kDeadlineStop: return "deadline stop: replies missing";
+    case AppEnd::kLate: return "the control loop overran its period";
+    case AppEnd::kPlanFailed: return "the task cannot be planned";
+    case AppEnd::kStartupFailed: return "the arm did not start up";
+    case AppEnd::kNoStart: return "no start command";
+    case AppEnd::kActivateFailed: return "MODE = TORQUE or the first position read failed";
+  }
+  return "?";
+}
+
+struct AppCounters {
+  long ticks = 0;               // TORQUE ticks (the master's)
+  long missed_deadlines = 0;    // periods of the pacing that passed without a tick
+  long phase_changes = 0;
+  long telemetry_frames = 0;    // timing and phase reports sent
+  long telemetry_bits = 0;      // their worst-case bits (spec §5)
+  std::uint32_t max_work_us = 0;
+};
+
+// What a shell may watch per tick (wam-ctrl's ctrl.csv and timing; the board's cycle counts).
+template <typename S>
+struct TickRecord {
+  long k = 0;                   // tick index (from the first TORQUE tick)
+  S t = S(0);                   // task time, s (k · period)
+  std::uint32_t periods = 1;    // what the tick source returned
+  const Reference<S>* ref = nullptr;
+  const MasterTick<S>* out = nullptr;
+  S fz_measured = S(0);         // measured normal force (N, > 0 pushing), when the law ran with F/T
+  std::uint32_t work_us = 0, work_cycles = 0;
+};
+
+template <typename S>
+class TickObserver {
+ public:
+  virtual void on_tick(const TickRecord<S>& r) = 0;
+
+ protected:
+  ~TickObserver() = default;
+};
+
+template <typename S>
+class ContactApp {
+ public:
+  static constexpr int Q = wam4::kJoints;
+  using VecQ = Vec<S, Q>;
+
+  ContactApp(can::CanTransport& bus, TickSource& ticks, Clock& clock, Console& console, const AppConfig& cfg)
+      : bus_(bus), ticks_(ticks), clock_(clock), console_(console), cfg_(cfg), ctl_(make_wam4_model<S>()),
+        master_(bus, configured(ctl_, cfg), cfg.master) {}
+
+  // 1–5 of the header. `observer` (may be null) sees every TORQUE tick.
+  AppEnd run(TickObserver<S>* observer) {
+    end_ = AppEnd::kNone;
+    // 1. The plan.
+    const SequenceCheck sc_ = seq_.init(cfg_.task, make_wam4_model<double>(), cfg_.sequence);
+    if (!sc_.ok()) {
+      Line l;
+      l << "wam-app: the task cannot be planned: ";
+      if (!sc_.path.ok()) l << path_error_name(sc_.path.error) << " (s = " << static_cast<long>(sc_.path.s * 1e4) << "e-4)";
+      else l << "an approach or lift pose is out of reach or outside the joint limits";
+      say(l);
+      return end_ = AppEnd::kPlanFailed;
+    }
+    // 2. Start-up.
+    startup_ = master_.startup();
+    if (!startup_.ok()) {
+      Line l;
+      l << "wam-app: the WAM did not start: " << startup_step_name(startup_.failed_step) << ", node " << int(startup_.node);
+      say(l);
+      return end_ = AppEnd::kStartupFailed;
+    }
+    {
+      Line l;
+      l << "wam-app: pucks 1-4 ready (IDLE), VERS " << static_cast<long>(startup_.vers[0]) << ", CTS "
+        << static_cast<long>(startup_.cts[0]) << (cfg_.master.use_force_sensor ? ", F/T sensor found" : ", no F/T sensor");
+      say(l);
+    }
+    // 3. The start command.
+    say("wam-app: type 'start' to run the contact task ('idle' to stop at any time)");
+    for (std::uint32_t waited = 0;; ++waited) {
+      const Command c = console_.poll();
+      if (c == Command::kStart) break;
+      if (c == Command::kUnknown) say("wam-app: unknown command (start, idle, status)");
+      if (c == Command::kStatus) say("wam-app: ready, waiting for 'start'");
+      if (c == Command::kIdle || (cfg_.start_wait_ticks != 0 && waited >= cfg_.start_wait_ticks)) {
+        master_.shutdown();
+        say("wam-app: no start: the pucks stay IDLE");
+        return end_ = AppEnd::kNoStart;
+      }
+      ticks_.wait_next();
+    }
+    // 4. Where the arm is, TORQUE, the loop.
+    VecQ q_found;
+    if (!master_.read_positions(q_found)) {
+      master_.shutdown();
+      say("wam-app: no position replies: the pucks stay IDLE");
+      return end_ = AppEnd::kActivateFailed;
+    }
+    seq_.begin(q_found);
+    apply_contact(seq_.reference());
+    const StartupReport act = master_.activate();
+    if (!act.ok()) {
+      Line l;
+      l << "wam-app: MODE = TORQUE failed (puck " << int(act.node) << "): the pucks are IDLE";
+      say(l);
+      return end_ = AppEnd::kActivateFailed;
+    }
+    say("wam-app: TORQUE: running the contact task");
+    report_phase(0);
+    period_ = sc<S>(1.0 / cfg_.rate_hz);
+    const long per_second = static_cast<long>(cfg_.rate_hz + 0.5);
+    long k = 0, sec_ticks = 0, sec_missed = 0;
+    std::uint32_t sec_worst = 0, sec_sum = 0;
+    ticks_.wait_next();  // the first tick on the schedule
+    std::uint32_t periods = 1;
+    for (;;) {
+      const Command c = console_.poll();
+      if (c == Command::kIdle) {
+        end_ = AppEnd::kIdleCommand;
+        break;
+      }
+      if (c == Command::kStatus) status_line(k);
+      if (c == Command::kUnknown) say("wam-app: unknown command (start, idle, status)");
+      const std::uint32_t us0 = clock_.now_us(), cy0 = clock_.cycles();
+      Step st;
+      control_tick(st);
+      const std::uint32_t work_us = clock_.now_us() - us0, work_cy = clock_.cycles() - cy0;
+      if (observer) {
+        TickRecord<S> rec;
+        rec.k = k;
+        rec.t = static_cast<S>(k) * period_;
+        rec.periods = periods;
+        rec.ref = &st.ref;
+        rec.out = &st.out;
+        rec.fz_measured = st.fz;
+        rec.work_us = work_us;
+        rec.work_cycles = work_cy;
+        observer->on_tick(rec);
+      }
+      ++counters_.ticks;
+      const std::uint32_t work = clock_.has_cycles() ? work_cy : work_us;
+      sec_worst = work > sec_worst ? work : sec_worst;
+      sec_sum += work;
+      counters_.max_work_us = work_us > counters_.max_work_us ? work_us : counters_.max_work_us;
+      ++sec_ticks;
+      if (master_.state() != WamBusMaster<S>::State::kRunning) {
+        end_ = AppEnd::kDeadlineStop;
+        break;
+      }
+      // The phase changed (touch-down, the phase's end): say so; the task's last tick ends here.
+      if (st.phase_changed) {
+        ++counters_.phase_changes;
+        report_phase(k + 1);
+        if (seq_.phase() == Phase::kDone && cfg_.idle_when_done) {
+          end_ = seq_.result() == SequenceResult::kNoContact ? AppEnd::kNoContact : AppEnd::kDone;
+          break;
+        }
+      }
+      // The pacing: the next tick's time, and how many periods passed (the task's time follows).
+      periods = ticks_.wait_next();
+      const std::uint32_t late = periods > 1u ? periods - 1u : 0u;
+      counters_.missed_deadlines += late;
+      sec_missed += late;
+      if (late >= cfg_.max_late_periods) {
+        end_ = AppEnd::kLate;
+        break;
+      }
+      if (late > 0u) seq_.skip(late, period_);
+      k += periods;
+      if (sec_ticks >= per_second) {
+        report_second(sec_ticks, sec_missed, sec_sum / static_cast<std::uint32_t>(sec_ticks), sec_worst);
+        sec_ticks = sec_missed = 0;
+        sec_worst = sec_sum = 0;
+      }
+    }
+    // 5. The end.
+    master_.shutdown();
+    {
+      Line l;
+      l << "wam-app: " << app_end_name(end_) << "; zero torque and MODE = IDLE sent; " << counters_.ticks << " ticks, "
+        << master_.counters().complete_ticks << " complete, " << master_.counters().held_ticks << " held, "
+        << counters_.missed_deadlines << " missed deadlines";
+      say(l);
+    }
+    return end_;
+  }
+
+  const AppCounters& counters() const { return counters_; }
+  const BusMasterCounters& master_counters() const { return master_.counters(); }
+  const StartupReport& startup_report() const { return startup_; }
+  const TaskSequence<S>& sequence() const { return seq_; }
+  const HybridController<S>& controller() const { return ctl_; }
+  AppEnd end() const { return end_; }
+
+ private:
+  struct Step {
+    Reference<S> ref;
+    MasterTick<S> out;
+    S fz = S(0);
+    bool phase_changed = false;
+  };
+
+  // One control tick: the sequence's reference, the master's tick (requests, replies, the core,
+  // the torque frame), the sequence's touch-down and phase checks. Kept out of line so that
+  // the image check can hold exactly this path to its budget and free of software double
+  // (stack-depth --forbid; on the M4F double arithmetic is libgcc's __aeabi_d*).
+  [[gnu::noinline]] void control_tick(Step& st) {
+    st.ref = seq_.reference();
+    apply_contact(st.ref);
+    master_.set_force_sensing(st.ref.sense_ft);
+    st.out = master_.tick(st.ref.qd, st.ref.dqd, st.ref.ddqd, st.ref.wrench);
+    st.fz = st.out.ran && st.ref.sense_ft ? -seq_.plane_normal().dot(st.out.wrench_measured.template head<3>()) : S(0);
+    st.phase_changed = seq_.advance(1, period_, st.out.ran, st.fz, st.out.q);
+  }
+
+  static HybridController<S>& configured(HybridController<S>& ctl, const AppConfig& cfg) {
+    HybridConfig<S> hc = HybridConfig<S>::wam4_default();
+    hc.period_s = sc<S>(1.0 / cfg.rate_hz);
+    ctl.configure(hc);
+    ctl.clear_contact();
+    return ctl;
+  }
+
+  void apply_contact(const Reference<S>& ref) {
+    if (ref.contact && !ctl_.has_contact()) ctl_.set_plane_contact(seq_.plane_normal(), seq_.plane_point());
+    else if (!ref.contact && ctl_.has_contact()) ctl_.clear_contact();
+  }
+
+  void say(const Line& l) { say(l.c_str()); }
+  void say(const char* s) {
+    console_.write(s);
+    console_.write("\n");
+  }
+
+  void send_telemetry(const can::CanFrame& f) {
+    if (!cfg_.bus_telemetry) return;
+    if (bus_.send(f) == can::CanStatus::kOk) {  // best effort: a full queue skips one
+      ++counters_.telemetry_frames;
+      counters_.telemetry_bits += can::frame_bits_worst_case(f.dlc);
+    }
+  }
+
+  void report_phase(long k) {
+    Line l;
+    l << "wam-app: tick " << k << ": " << phase_name(seq_.phase());
+    say(l);
+    PhaseReport pr;
+    pr.phase = static_cast<std::uint8_t>(seq_.phase());
+    pr.result = static_cast<std::uint8_t>(seq_.result());
+    pr.tick = static_cast<std::uint32_t>(k);
+    send_telemetry(encode_phase_report(pr));
+  }
+
+  void report_second(long ticks, long missed, std::uint32_t mean, std::uint32_t worst) {
+    const bool cy = clock_.has_cycles();
+    Line l;
+    l << "wam-app: " << ticks << " ticks in the last second, " << missed << " missed deadlines; tick " << static_cast<long>(mean)
+      << (cy ? " cycles mean, " : " us mean, ") << static_cast<long>(worst) << " max; " << phase_name(seq_.phase());
+    say(l);
+    TimingReport tr;
+    tr.ticks = static_cast<std::uint32_t>(ticks);
+    tr.missed = static_cast<std::uint32_t>(missed);
+    tr.mean_cycles = cy ? mean : 0xFFFFu;
+    tr.max_cycles = cy ? worst : 0xFFFFu;
+    send_telemetry(encode_timing_report(tr));
+  }
+
+  void status_line(long k) {
+    Line l;
+    l << "wam-app: status: tick " << k << ", " << phase_name(seq_.phase()) << ", " << master_.counters().complete_ticks
+      << " complete, " << master_.counters().held_ticks << " held, " << counters_.missed_deadlines << " missed deadlines";
+    say(l);
+  }
+
+  can::CanTransport& bus_;
+  TickSource& ticks_;
+  Clock& clock_;
+  Console& console_;
+  AppConfig cfg_;
+  HybridController<S> ctl_;
+  WamBusMaster<S> master_;
+  TaskSequence<S> seq_;
+  StartupReport startup_;
+  AppCounters counters_;
+  S period_ = S(1);
+  AppEnd end_ = AppEnd::kNone;
+};
+
+}  // namespace wam::app
