@@ -3,8 +3,8 @@
 # it links the very same control core as the firmware (wam::core).
 #
 # Three libraries, so that wam-ctrl (the firmware application on the host) links no simulator:
-#   wam_host_io   the host's buses and tools: SocketCAN, the in-memory bus, the bus recorder
-#                 (candump log), command-line helpers
+#   wam_host_io   the host's buses and tools: SocketCAN, SLCAN (serial adapters, the PIL link),
+#                 the in-memory bus, the bus recorder (candump log), command-line helpers
 #   wam_ctrl      wam-ctrl's shell around the firmware's ContactApp (host tick source, clock,
 #                 console, ctrl.csv, summary.json)
 #   wam_sim       the simulated WAM: plant, sensors, planner, controllers, experiment, virtual
@@ -14,6 +14,7 @@ add_library(wam_host_io STATIC
   src/memory_bus.cpp
   src/socketcan.cpp
   src/bus_recorder.cpp
+  src/slcan_port.cpp
 )
 target_include_directories(wam_host_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(wam_host_io PUBLIC wam::core)

@@ -62,3 +62,7 @@ add_test(NAME wam_ctrl_links_no_simulator
   COMMAND sh -c "s=$(nm -C \"$0\") || exit 1; echo \"$s\" | grep -q 'wam::app::ContactApp<' || { echo 'no ContactApp in wam-ctrl'; exit 1; }; if echo \"$s\" | grep -E 'wam::sim::(Plant|ContactTaskPlanner|VirtualWam|run_simulation)'; then echo 'wam-ctrl links the simulator'; exit 1; fi; echo 'wam-ctrl: the application, no simulator'"
   $<TARGET_FILE:wam-ctrl>)
 set_tests_properties(wam_ctrl_links_no_simulator PROPERTIES LABELS "sim;cli;hil")
+
+# SLCAN: the framing, the host transport over a socketpair, the task over an SLCAN link.
+wam_test(test_slcan LABELS sim can slcan hil)
+target_link_libraries(test_slcan PRIVATE wam::sim)
