@@ -101,6 +101,9 @@ e.g. wam-ctrl, and --controller/--compare do not apply):
   --can IFACE           serve the four motor pucks, the F/T sensor and the safety module on the
                         SocketCAN interface IFACE (vcan0, can0); log.csv gets one row per packed-
                         torque frame; ends when the master puts the arm idle again
+  --slcan SPEC          the same on an SLCAN line: a USB-serial CAN adapter (/dev/ttyACM0), a pty,
+                        unix:PATH (connect) or listen:PATH (wait up to --wait for the master, e.g.
+                        wam-ctrl --slcan unix:PATH, or the processor-in-the-loop firmware's QEMU)
   --time MODE           lockstep (default: the plant advances one control period per torque
                         frame) or realtime (the plant follows the wall clock)
   --wait S              give up when no bus master has spoken within S seconds (default 10)
@@ -155,7 +158,7 @@ bool parse_cli(const std::vector<std::string>& args, CliOptions* o, std::string*
                      "--gain-scale", "--seed", "--contact", "--baumgarte", "--stiffness", "--damping", "--friction",
                      "--noise", "--ripple", "--ripple-periods", "--coulomb", "--viscous", "--mass-scale",
                      "--rotor-scale", "--model-rotor-scale", "--payload", "--model-payload", "--elbow-mass",
-                     "--model-elbow-mass", "--ft-noise", "--sensor-delay", "--velocity-cutoff", "--out", "--can",
+                     "--model-elbow-mass", "--ft-noise", "--sensor-delay", "--velocity-cutoff", "--out", "--can", "--slcan",
                      "--time", "--wait"},
                     error))
       return false;
@@ -241,6 +244,9 @@ bool parse_cli(const std::vector<std::string>& args, CliOptions* o, std::string*
     } else if (a == "--can") {
       if (!valid_iface_name(v)) return bad_value("expected an interface name such as vcan0 (at most 15 characters)");
       o->can_iface = v;
+    } else if (a == "--slcan") {
+      if (v.empty() || v.size() > 200) return bad_value("expected a device, unix:PATH or listen:PATH");
+      o->slcan = v;
     } else if (a == "--time") {
       can_only = a;
       if (v == "lockstep") o->can_realtime = false;
@@ -253,9 +259,12 @@ bool parse_cli(const std::vector<std::string>& args, CliOptions* o, std::string*
     }
   }
   if (duration > 0.0) c.task.duration_s = duration;  // whichever order --task and --duration came in
-  if (o->can_iface.empty() && !can_only.empty()) return bad("option '" + can_only + "' needs --can IFACE");
+  if (!o->can_iface.empty() && !o->slcan.empty()) return bad("--can and --slcan exclude each other (one bus)");
+  if (o->can_iface.empty() && o->slcan.empty() && !can_only.empty())
+    return bad("option '" + can_only + "' needs --can IFACE (or --slcan SPEC)");
   if (c.use_float && c.use_fixed) return bad("--float and --fixed exclude each other (one scalar for the core)");
-  if (!o->can_iface.empty() && o->compare) return bad("--compare runs controllers in-process; it does not go with --can");
+  if ((!o->can_iface.empty() || !o->slcan.empty()) && o->compare)
+    return bad("--compare runs controllers in-process; it does not go with --can or --slcan");
   const std::string invalid = validate(c);
   if (!invalid.empty()) return bad(invalid);
   return true;

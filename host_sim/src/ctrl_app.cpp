@@ -35,7 +35,10 @@ start).
 
 Commands on stdin (one per line): start, idle (stop now: zero torque, IDLE), status.
 
-  --can IFACE           SocketCAN interface (can0, vcan0), required
+  --can IFACE           SocketCAN interface (can0, vcan0)
+  --slcan SPEC          or an SLCAN line: a USB-serial CAN adapter (/dev/ttyACM0, set to 1 Mbit/s),
+                        a pty, unix:PATH or listen:PATH (a UNIX socket; the processor-in-the-loop
+                        link). One of --can and --slcan is required
   --autostart           start without waiting for 'start' on stdin (scripts, tests)
   --sequence KIND       full (default) or path (the paper's experiment alone)
   --task NAME           paper (1 s path, default) or long (5 s)
@@ -87,7 +90,7 @@ bool parse_ctrl_cli(const std::vector<std::string>& args, CtrlOptions* o, std::s
     if (a == "--quiet") { o->quiet = true; continue; }
     if (a == "--autostart") { o->autostart = true; continue; }
     if (!next_value(args, i,
-                    {"--can", "--sequence", "--task", "--duration", "--rate", "--time", "--reply-timeout", "--max-missed", "--max-late", "--out",
+                    {"--can", "--slcan", "--sequence", "--task", "--duration", "--rate", "--time", "--reply-timeout", "--max-missed", "--max-late", "--out",
                      "--candump"},
                     error))
       return false;
@@ -98,6 +101,9 @@ bool parse_ctrl_cli(const std::vector<std::string>& args, CtrlOptions* o, std::s
     if (a == "--can") {
       if (!valid_iface_name(v)) return bad_value("expected an interface name such as vcan0 (at most 15 characters)");
       o->iface = v;
+    } else if (a == "--slcan") {
+      if (v.empty() || v.size() > 200) return bad_value("expected a device, unix:PATH or listen:PATH");
+      o->slcan = v;
     } else if (a == "--sequence") {
       if (v == "full") o->sequence.path_only = false;
       else if (v == "path") o->sequence.path_only = true;
@@ -134,7 +140,9 @@ bool parse_ctrl_cli(const std::vector<std::string>& args, CtrlOptions* o, std::s
     }
   }
   if (duration > 0.0) o->task.duration_s = duration;
-  if (o->iface.empty()) return bad("--can IFACE is required (e.g. --can vcan0)");
+  if (!o->iface.empty() && !o->slcan.empty()) return bad("--can and --slcan exclude each other (one bus)");
+  if (o->iface.empty() && o->slcan.empty()) return bad("--can IFACE or --slcan SPEC is required (e.g. --can vcan0)");
+  if (o->iface.empty()) o->iface = "slcan";
   return true;
 }
 

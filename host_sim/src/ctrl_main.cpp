@@ -12,6 +12,7 @@
 #include "wam/sim/bus_recorder.h"
 #include "wam/sim/cli_util.h"
 #include "wam/sim/ctrl_app.h"
+#include "wam/sim/slcan_port.h"
 #include "wam/sim/socketcan.h"
 
 namespace fs = std::filesystem;
@@ -59,12 +60,16 @@ int main(int argc, char** argv) {
   }
 
   wam::can::CanStatus st = wam::can::CanStatus::kOk;
-  std::unique_ptr<SocketCan> sock = SocketCan::open(o.iface, &st, &error);
-  if (!sock) {
+  std::unique_ptr<SocketCan> sock;
+  std::unique_ptr<SlcanPort> line;
+  if (o.slcan.empty()) sock = SocketCan::open(o.iface, &st, &error);
+  else line = SlcanPort::open(o.slcan, 115200, o.slcan.rfind("unix:", 0) != 0 && o.slcan.rfind("listen:", 0) != 0, &st, &error);
+  if (!sock && !line) {
     std::cerr << "wam-ctrl: " << error << "\n";
     return 3;
   }
-  BusRecorder bus(*sock, o.iface);
+  wam::can::CanTransport& port = sock ? static_cast<wam::can::CanTransport&>(*sock) : *line;
+  BusRecorder bus(port, o.iface);
   if (o.write_candump) bus.log_to(&dump);
 
   struct sigaction sa{};
@@ -85,7 +90,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (!r.started) {
-    std::cerr << "wam-ctrl: the arm on " << o.iface << " did not start: " << describe_startup_failure(r.startup) << "\n";
+    std::cerr << "wam-ctrl: the arm on " << (o.slcan.empty() ? o.iface : o.slcan) << " did not start: " << describe_startup_failure(r.startup) << "\n";
     return 4;
   }
   const wam::app::BusMasterCounters& c = r.counters;

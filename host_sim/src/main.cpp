@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "wam/sim/can_server.h"
+#include "wam/sim/slcan_port.h"
 #include "wam/sim/cli.h"
 #include "wam/sim/socketcan.h"
 
@@ -111,11 +112,23 @@ double monotonic_s() {
 int serve_can(const CliOptions& o, const fs::path& dir) {
   wam::can::CanStatus st = wam::can::CanStatus::kOk;
   std::string error;
-  std::unique_ptr<SocketCan> sock = SocketCan::open(o.can_iface, &st, &error);
-  if (!sock) {
-    std::cerr << "wam-sim: " << error << "\n";
-    return 3;
+  std::unique_ptr<SocketCan> sock;
+  std::unique_ptr<SlcanPort> line;
+  const std::string bus_name = o.slcan.empty() ? o.can_iface : o.slcan;
+  if (o.slcan.empty()) {
+    sock = SocketCan::open(o.can_iface, &st, &error);
+  } else {
+    const bool device = o.slcan.rfind("unix:", 0) != 0 && o.slcan.rfind("listen:", 0) != 0;
+    if (!o.quiet && !device) std::printf("wam-sim: waiting for the bus master on %s\n", o.slcan.c_str());
+    std::fflush(stdout);
+    line = SlcanPort::open(o.slcan, 115200, device, &st, &error, static_cast<int>(o.can_wait_s * 1000.0));
   }
+  if (!sock && !line) {
+    std::cerr << "wam-sim: " << error << "\n";
+    return st == wam::can::CanStatus::kNoInterface && !o.slcan.empty() && o.slcan.rfind("listen:", 0) == 0 ? 4 : 3;
+  }
+  wam::can::CanTransport& port = sock ? static_cast<wam::can::CanTransport&>(*sock) : *line;
+  auto wait_readable = [&](std::uint32_t us) { return sock ? sock->wait_readable(us) : line->wait_readable(us); };
   std::ofstream csv;
   if (o.write_log) {
     csv.open(dir / "log.csv");
@@ -125,7 +138,7 @@ int serve_can(const CliOptions& o, const fs::path& dir) {
     }
   }
   const TimeMode mode = o.can_realtime ? TimeMode::kRealTime : TimeMode::kLockstep;
-  std::unique_ptr<VirtualWamServer> srv = VirtualWamServer::create(o.sim, mode, *sock, o.write_log ? &csv : nullptr, &error);
+  std::unique_ptr<VirtualWamServer> srv = VirtualWamServer::create(o.sim, mode, port, o.write_log ? &csv : nullptr, &error);
   if (!srv) {
     std::cerr << "wam-sim: " << error << "\n";
     return 1;
@@ -136,7 +149,7 @@ int serve_can(const CliOptions& o, const fs::path& dir) {
   sigaction(SIGTERM, &sa, nullptr);
   if (!o.quiet)
     std::printf("wam-sim: serving the WAM (pucks 1-4, F/T 8, safety 10) on %s, %s, %.0f Hz; waiting for a bus master\n",
-                o.can_iface.c_str(), o.can_realtime ? "real time" : "lockstep", o.sim.control_rate_hz);
+                bus_name.c_str(), o.can_realtime ? "real time" : "lockstep", o.sim.control_rate_hz);
   std::fflush(stdout);
   const double t0 = monotonic_s();
   double last_frame = t0;
@@ -145,8 +158,8 @@ int serve_can(const CliOptions& o, const fs::path& dir) {
   std::string why;
   while (!g_stop && srv->end() == ServeEnd::kRunning) {
     // Lockstep needs nothing but frames; real time advances the plant at least every 200 µs.
-    if (sock->wait_readable(o.can_realtime ? 200u : 20000u) < 0) {
-      why = "reading " + o.can_iface + " failed";
+    if (wait_readable(o.can_realtime ? 200u : 20000u) < 0) {
+      why = "reading " + bus_name + " failed";
       rc = 3;
       break;
     }
@@ -160,7 +173,7 @@ int serve_can(const CliOptions& o, const fs::path& dir) {
     if (!srv->master_seen() && now - t0 > o.can_wait_s) {
       char b[160];
       std::snprintf(b, sizeof b, "no bus master spoke on %s within %.3g s (is wam-ctrl running on the same interface?)",
-                    o.can_iface.c_str(), o.can_wait_s);
+                    bus_name.c_str(), o.can_wait_s);
       why = b;
       rc = 4;
       break;
@@ -190,10 +203,10 @@ int serve_can(const CliOptions& o, const fs::path& dir) {
                 "\"frames_sent\": %ld, \"torque_frames\": %ld, \"torque_frames_ignored_idle\": %ld, "
                 "\"malformed\": %ld, \"unknown_property\": %ld, \"not_for_us\": %ld, \"watchdog_trips\": %ld, "
                 "\"error_frames\": %ld},\n",
-                o.can_iface.c_str(), o.can_realtime ? "realtime" : "lockstep",
+                bus_name.c_str(), o.can_realtime ? "realtime" : "lockstep",
                 g_stop ? "interrupted" : srv->end() == ServeEnd::kRunning ? "stopped" : serve_end_name(srv->end()),
                 k.frames_received, k.sent_frames, k.torque_frames, k.torque_frames_ignored_idle, k.malformed(),
-                k.unknown_property, k.frames_not_for_us, k.watchdog_trips, sock->error_frames());
+                k.unknown_property, k.frames_not_for_us, k.watchdog_trips, sock ? sock->error_frames() : 0L);
   std::ofstream js(dir / "summary.json");
   write_summary_json(js, o.sim, m, extra);
   if (!js || (o.write_log && !csv.flush())) {
@@ -201,9 +214,9 @@ int serve_can(const CliOptions& o, const fs::path& dir) {
     return 1;
   }
   if (!o.quiet) {
-    std::printf("wam-sim --can %s: %ld torque frames (%ld received, %ld sent, %ld malformed), %s; joint RMS error "
+    std::printf("wam-sim on %s: %ld torque frames (%ld received, %ld sent, %ld malformed), %s; joint RMS error "
                 "%.3g %.3g %.3g %.3g mrad, force RMS error %.3g N (max %.3g N), %.2f s wall\n",
-                o.can_iface.c_str(), k.torque_frames, k.frames_received, k.sent_frames, k.malformed(),
+                bus_name.c_str(), k.torque_frames, k.frames_received, k.sent_frames, k.malformed(),
                 g_stop ? "interrupted" : serve_end_name(srv->end()), 1e3 * m.joint_rms_error_rad(0),
                 1e3 * m.joint_rms_error_rad(1), 1e3 * m.joint_rms_error_rad(2), 1e3 * m.joint_rms_error_rad(3),
                 m.force_rms_error_n, m.force_max_error_n, m.wall_time_s);
@@ -232,7 +245,7 @@ int main(int argc, char** argv) {
     std::cerr << "wam-sim: " << error << "\n";
     return 2;
   }
-  if (!o.can_iface.empty()) return serve_can(o, out);
+  if (!o.can_iface.empty() || !o.slcan.empty()) return serve_can(o, out);
   const bool progress = o.progress == 1 || (o.progress == -1 && isatty(STDERR_FILENO) && !o.quiet);
 
   if (!o.compare) {

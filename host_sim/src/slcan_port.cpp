@@ -42,14 +42,36 @@ long long now_us() {
 }  // namespace
 
 std::unique_ptr<SlcanPort> SlcanPort::open(const std::string& spec, std::uint32_t baud, bool adapter_setup,
-                                           can::CanStatus* status, std::string* error) {
+                                           can::CanStatus* status, std::string* error, int accept_timeout_ms) {
   auto fail = [&](can::CanStatus st, const std::string& msg) -> std::unique_ptr<SlcanPort> {
     if (status) *status = st;
     if (error) *error = msg;
     return nullptr;
   };
   int fd = -1;
-  if (spec.rfind("unix:", 0) == 0) {
+  if (spec.rfind("listen:", 0) == 0) {
+    const std::string path = spec.substr(7);
+    sockaddr_un a{};
+    if (path.empty() || path.size() >= sizeof a.sun_path) return fail(can::CanStatus::kNoInterface, "SLCAN: bad socket path '" + path + "'");
+    const int ls = ::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
+    if (ls < 0) return fail(can::CanStatus::kIoError, std::string("SLCAN: socket(AF_UNIX): ") + std::strerror(errno));
+    a.sun_family = AF_UNIX;
+    std::memcpy(a.sun_path, path.c_str(), path.size() + 1);
+    ::unlink(path.c_str());  // a socket left by an earlier run
+    if (::bind(ls, reinterpret_cast<const sockaddr*>(&a), sizeof a) != 0 || ::listen(ls, 1) != 0) {
+      const int e = errno;
+      ::close(ls);
+      return fail(can::CanStatus::kIoError, "SLCAN: cannot listen on " + path + ": " + std::strerror(e));
+    }
+    pollfd p{ls, POLLIN, 0};
+    const int r = ::poll(&p, 1, accept_timeout_ms);
+    if (r > 0) fd = ::accept4(ls, nullptr, nullptr, SOCK_CLOEXEC);
+    const int e = errno;
+    ::close(ls);
+    ::unlink(path.c_str());
+    if (r == 0) return fail(can::CanStatus::kNoInterface, "SLCAN: nobody connected to " + path + " in time");
+    if (fd < 0) return fail(can::CanStatus::kIoError, "SLCAN: accepting on " + path + ": " + std::strerror(e));
+  } else if (spec.rfind("unix:", 0) == 0) {
     const std::string path = spec.substr(5);
     sockaddr_un a{};
     if (path.empty() || path.size() >= sizeof a.sun_path) return fail(can::CanStatus::kNoInterface, "SLCAN: bad socket path '" + path + "'");

@@ -66,3 +66,6 @@ set_tests_properties(wam_ctrl_links_no_simulator PROPERTIES LABELS "sim;cli;hil"
 # SLCAN: the framing, the host transport over a socketpair, the task over an SLCAN link.
 wam_test(test_slcan LABELS sim can slcan hil)
 target_link_libraries(test_slcan PRIVATE wam::sim)
+add_test(NAME slcan_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slcan_cli.sh $<TARGET_FILE:wam-sim> $<TARGET_FILE:wam-ctrl>
+  ${CMAKE_CURRENT_BINARY_DIR}/slcan_cli)
+set_tests_properties(slcan_cli PROPERTIES LABELS "sim;can;slcan;hil;cli" TIMEOUT 600 COST 5)

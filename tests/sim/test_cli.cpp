@@ -128,6 +128,11 @@ TEST(Cli, CanServingOptions) {
   EXPECT_TRUE(p.can_realtime);
   EXPECT_DOUBLE_EQ(p.can_wait_s, 2.5);
   EXPECT_DOUBLE_EQ(p.sim.task.duration_s, 0.3);
+  CliOptions q;
+  ASSERT_TRUE(parse({"--slcan", "listen:/tmp/wam.sock", "--wait", "30"}, &q, &e)) << e;
+  EXPECT_EQ(q.slcan, "listen:/tmp/wam.sock");
+  EXPECT_TRUE(q.can_iface.empty());
+  EXPECT_DOUBLE_EQ(q.can_wait_s, 30.0);
 }
 
 TEST(Cli, HelpStopsParsingAndListsEveryOption) {
@@ -142,7 +147,7 @@ TEST(Cli, HelpStopsParsingAndListsEveryOption) {
                            "--coulomb", "--viscous", "--mass-scale", "--rotor-scale", "--payload", "--model-payload",
                            "--ft-noise", "--no-quantise", "--sensor-delay", "--velocity-cutoff", "--elbow-mass",
                            "--model-elbow-mass", "--model-rotor-scale", "--out", "--no-log", "--progress",
-                           "--no-progress", "--quiet", "--help", "--can", "--time", "--wait"})
+                           "--no-progress", "--quiet", "--help", "--can", "--slcan", "--time", "--wait"})
     EXPECT_NE(u.find(flag), std::string::npos) << flag;
 }
 
@@ -190,6 +195,9 @@ TEST(Cli, RejectsBadFlagsAndValues) {
       {{"--time", "realtime"}, "needs --can"},
       {{"--wait", "3"}, "needs --can"},
       {{"--can", "vcan0", "--compare"}, "--compare"},
+      {{"--slcan", "unix:/x", "--compare"}, "--compare"},
+      {{"--slcan", "unix:/x", "--can", "vcan0"}, "exclude each other"},
+      {{"--slcan", ""}, "--slcan"},
   };
   for (const Bad& b : cases) {
     CliOptions o;

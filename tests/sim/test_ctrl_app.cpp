@@ -569,7 +569,14 @@ TEST(CtrlCli, DefaultsAndEveryOption) {
   CtrlOptions o;
   std::string e;
   EXPECT_FALSE(parse_ctrl_cli({}, &o, &e));
-  EXPECT_NE(e.find("--can IFACE is required"), std::string::npos) << e;
+  EXPECT_NE(e.find("--can IFACE or --slcan SPEC is required"), std::string::npos) << e;
+  CtrlOptions sl;
+  ASSERT_TRUE(parse_ctrl_cli({"--slcan", "unix:/tmp/wam.sock"}, &sl, &e)) << e;
+  EXPECT_EQ(sl.slcan, "unix:/tmp/wam.sock");
+  EXPECT_EQ(sl.iface, "slcan");
+  CtrlOptions both;
+  EXPECT_FALSE(parse_ctrl_cli({"--slcan", "/dev/ttyACM0", "--can", "vcan0"}, &both, &e));
+  EXPECT_NE(e.find("exclude each other"), std::string::npos) << e;
   CtrlOptions d;
   ASSERT_TRUE(parse_ctrl_cli({"--can", "vcan0"}, &d, &e)) << e;
   EXPECT_EQ(d.iface, "vcan0");
@@ -601,7 +608,7 @@ TEST(CtrlCli, DefaultsAndEveryOption) {
   CtrlOptions h;
   ASSERT_TRUE(parse_ctrl_cli({"--help", "--bogus"}, &h, &e));
   EXPECT_TRUE(h.help);
-  for (const char* flag : {"--can", "--max-late", "--autostart", "--sequence", "--task", "--duration", "--rate", "--float", "--time", "--reply-timeout",
+  for (const char* flag : {"--can", "--slcan", "--max-late", "--autostart", "--sequence", "--task", "--duration", "--rate", "--float", "--time", "--reply-timeout",
                            "--max-missed", "--no-ft", "--out", "--candump", "--no-candump", "--no-log", "--quiet",
                            "--help", "Exit status"})
     EXPECT_NE(ctrl_usage().find(flag), std::string::npos) << flag;
@@ -616,7 +623,7 @@ TEST(CtrlCli, RejectsBadFlagsAndValues) {
       {"--can", "vcan0", "--time", "now"}, {"--can", "vcan0", "--reply-timeout", "0"},
       {"--can", "vcan0", "--max-missed", "1"}, {"--can", "vcan0", "--task", "short"},
       {"--can", "vcan0", "--out", ""},     {"--can", "vcan0", "--candump", ""},
-      {"--can", "vcan0", "--sequence", "half"}, {"--can", "vcan0", "--max-late", "1"},
+      {"--can", "vcan0", "--sequence", "half"}, {"--can", "vcan0", "--max-late", "1"}, {"--slcan", ""},
   };
   for (const auto& c : cases) {
     CtrlOptions o;

@@ -18,6 +18,10 @@ struct CliOptions {
   // --can IFACE: serve the simulated WAM's pucks on a SocketCAN interface instead of running
   // the controller in-process (can_server.h).
   std::string can_iface;
+  // --slcan SPEC: the same on an SLCAN line (slcan_port.h): a serial CAN adapter, a pty,
+  // unix:PATH, or listen:PATH (wait for the bus master — or the processor-in-the-loop image's
+  // QEMU — to connect; --wait bounds it).
+  std::string slcan;
   bool can_realtime = false;   // --time realtime (wall clock) or lockstep (default)
   double can_wait_s = 10.0;    // --wait: give up when no bus master has spoken within this
   std::string out_dir = "out/wam-sim";

@@ -22,7 +22,8 @@
 namespace wam::sim {
 
 struct CtrlOptions {
-  std::string iface;              // --can IFACE (required by the executable)
+  std::string iface;              // --can IFACE, or the --slcan SPEC's name (one of the two is required)
+  std::string slcan;              // --slcan SPEC: a serial CAN adapter, pty or UNIX socket (slcan_port.h)
   app::ContactTaskSpec task = app::ContactTaskSpec::paper_default();
   app::SequenceConfig sequence;   // --sequence full (default) | path
   bool autostart = false;         // --autostart; otherwise 'start' on stdin

@@ -31,12 +31,14 @@ struct SlcanCounters {
 
 class SlcanPort final : public can::CanTransport {
  public:
-  // SPEC: "unix:PATH" (connect to a UNIX stream socket) or a path to a serial device or pty
-  // (opened raw, 8N1, at `baud`). With `adapter_setup` the adapter is set to 1 Mbit/s and opened
-  // ("C", "S8", "O"); a tunnel's other end skips those lines. nullptr on failure with a message
-  // (*status kNoInterface: no such path; kIoError otherwise).
+  // SPEC: "unix:PATH" (connect to a UNIX stream socket), "listen:PATH" (create that socket and
+  // wait up to accept_timeout_ms for one peer: the end that starts first, e.g. wam-sim), or a
+  // path to a serial device or pty (opened raw, 8N1, at `baud`). With `adapter_setup` the
+  // adapter is set to 1 Mbit/s and opened ("C", "S8", "O"); a tunnel's other end skips those
+  // lines. nullptr on failure with a message (*status kNoInterface: no such path, or nobody
+  // connected in time; kIoError otherwise).
   static std::unique_ptr<SlcanPort> open(const std::string& spec, std::uint32_t baud, bool adapter_setup,
-                                         can::CanStatus* status, std::string* error);
+                                         can::CanStatus* status, std::string* error, int accept_timeout_ms = 60000);
   // Over a descriptor the caller opened (a socketpair in tests); takes ownership.
   static std::unique_ptr<SlcanPort> adopt(int fd, std::string name);
   ~SlcanPort();
