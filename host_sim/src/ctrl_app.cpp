@@ -260,10 +260,7 @@ class HostConsole final : public app::Console {
     if (!quiet_) std::fputs(text, stdout);
   }
   app::Command poll() override {
-    if (stop_ && stop_->load()) {
-      interrupted_ = true;
-      return app::Command::kIdle;
-    }
+    if (stop_ && stop_->load()) return app::Command::kIdle;
     if (start_) {
       start_ = false;
       started_ = true;
@@ -290,7 +287,7 @@ class HostConsole final : public app::Console {
   }
   bool quiet_, start_;
   const std::atomic<bool>* stop_;
-  bool stdin_closed_ = false, interrupted_ = false, started_ = false;
+  bool stdin_closed_ = false, started_ = false;
   app::LineReader lines_;
 };
 

@@ -210,7 +210,6 @@ struct AppCounters {
   long phase_changes = 0;
   long telemetry_frames = 0;    // timing and phase reports sent
   long telemetry_bits = 0;      // their worst-case bits (spec §5)
-  std::uint32_t max_work_us = 0;
 };
 
 // What a shell may watch per tick (wam-ctrl's ctrl.csv and timing; the board's cycle counts).
@@ -337,7 +336,6 @@ class ContactApp {
       const std::uint32_t work = clock_.has_cycles() ? work_cy : work_us;
       sec_worst = work > sec_worst ? work : sec_worst;
       sec_sum += work;
-      counters_.max_work_us = work_us > counters_.max_work_us ? work_us : counters_.max_work_us;
       ++sec_ticks;
       if (master_.state() != WamBusMaster<S>::State::kRunning) {
         end_ = AppEnd::kDeadlineStop;
