@@ -61,6 +61,7 @@ if(WAM_BUILD_TESTS)
 
   add_subdirectory(sim)
   add_subdirectory(can)
+  add_subdirectory(contract)
 
   # The core installs and exports: this build's core, installed as the README says, is found by
   # a separate CMake project with find_package(wam) and links as wam::core.

@@ -33,6 +33,16 @@ speed_t baud_constant(std::uint32_t baud) {
   }
 }
 
+// write(2) without SIGPIPE: on a UNIX socket whose far end has closed, write(2) raises it and the
+// default action ends the process, where the contract wants kIoError (EPIPE). send(MSG_NOSIGNAL)
+// where the descriptor is a socket; serial devices and ptys (ENOTSOCK) report a hang-up as EIO,
+// without a signal, through write(2).
+ssize_t write_no_sigpipe(int fd, const char* p, std::size_t n) {
+  const ssize_t r = ::send(fd, p, n, MSG_NOSIGNAL);
+  if (r >= 0 || errno != ENOTSOCK) return r;
+  return ::write(fd, p, n);
+}
+
 long long now_us() {
   timespec ts{};
   clock_gettime(CLOCK_MONOTONIC, &ts);
@@ -141,7 +151,7 @@ SlcanPort::~SlcanPort() {
 
 bool SlcanPort::flush() {
   while (tx_head_ < tx_.size()) {
-    const ssize_t n = ::write(fd_, tx_.data() + tx_head_, tx_.size() - tx_head_);
+    const ssize_t n = write_no_sigpipe(fd_, tx_.data() + tx_head_, tx_.size() - tx_head_);
     if (n > 0) {
       tx_head_ += static_cast<std::size_t>(n);
       continue;

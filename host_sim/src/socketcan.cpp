@@ -97,8 +97,10 @@ CanStatus SocketCan::receive(CanFrame& f, std::uint32_t timeout_us) {
   f.dlc = cf.can_dlc > 8 ? 8 : cf.can_dlc;
   std::memcpy(f.data.data(), cf.data, f.dlc);
   if (f.error) {
+    // Every error frame, bus-off included, is kErrorFrame (can_transport.h; kBusOff is send()'s
+    // answer). Its class bits stay in f.id (CAN_ERR_BUSOFF, CAN_ERR_CRTL, ...).
     ++error_frames_;
-    return (cf.can_id & CAN_ERR_BUSOFF) ? CanStatus::kBusOff : CanStatus::kErrorFrame;
+    return CanStatus::kErrorFrame;
   }
   return CanStatus::kOk;
 }
