@@ -72,6 +72,29 @@ TEST(Controller, NominalTickIsCleanAndFinite) {
 }
 
 // NaN and Inf in every coefficient of every input.
+// The bus master hands the tick the pose chain it computed for the F/T rotation: the tick must
+// give exactly what it gives when it computes that chain itself, in contact and in free motion.
+TEST(Controller, APoseChainFromTheCallerGivesTheSameTick) {
+  for (bool contact : {true, false}) {
+    HybridController<double> a = contact_controller(), b = contact_controller();
+    if (!contact) {
+      a.clear_contact();
+      b.clear_contact();
+    }
+    TickInput<double> in = nominal_input();
+    const ForwardKinematics<double, 4> fk = forward_kinematics(b.model(), in.q);
+    const TickOutput<double> plain = a.tick(in);
+    in.fk = &fk;
+    const TickOutput<double> given = b.tick(in);
+    EXPECT_EQ(plain.tau, given.tau) << contact;
+    EXPECT_EQ(plain.status, given.status);
+    EXPECT_EQ(plain.decomposition_defect, given.decomposition_defect);
+    // A fault still wins over a given chain: the inputs are checked first.
+    in.q(1) = kNaN;
+    expect_safe(b, in, b.tick(in), Status::kNonFiniteInput);
+  }
+}
+
 TEST(Controller, NonFiniteInputAnywhereGivesSafeTorque) {
   for (double bad : {kNaN, kInf, -kInf}) {
     for (int field = 0; field < 7; ++field) {

@@ -24,14 +24,14 @@
 #include <cstdint>
 #include <type_traits>
 
+#include "wam/app/ports.h"
 #include "wam/app/task_sequence.h"
+#include "wam/app/tick_profile.h"
 #include "wam/app/timing_report.h"
 #include "wam/app/wam_bus_master.h"
 #include "wam/core/hybrid_controller.h"
 
 namespace wam::app {
-
-enum class Command : std::uint8_t { kNone, kStart, kIdle, kStatus, kUnknown };
 
 // A console line as a command: "start", "idle" (or "stop"), "status"; leading and trailing
 // blanks ignored; an empty line is kNone, anything else kUnknown.
@@ -75,35 +75,6 @@ class LineReader {
   char buf_[kCap] = {};
   int n_ = 0;
   bool overflow_ = false;
-};
-
-class TickSource {
- public:
-  // Blocks until the next tick is due; returns the periods that passed since the previous call
-  // (1 on time; k > 1 after k − 1 missed deadlines). The first call returns 1.
-  virtual std::uint32_t wait_next() = 0;
-
- protected:
-  ~TickSource() = default;
-};
-
-class Clock {
- public:
-  virtual std::uint32_t now_us() = 0;
-  virtual std::uint32_t cycles() { return 0; }  // core cycles where there is a counter (DWT), else 0
-  virtual bool has_cycles() const { return false; }
-
- protected:
-  ~Clock() = default;
-};
-
-class Console {
- public:
-  virtual void write(const char* text) = 0;  // never blocks for long (a ring that drops when full)
-  virtual Command poll() = 0;               // the next command typed, or kNone
-
- protected:
-  ~Console() = default;
 };
 
 // A line of text built without printf (no heap, no double): fixed buffer, truncated when full.
@@ -173,6 +144,7 @@ struct AppConfig {
   std::uint32_t max_late_periods = 5; // a pacing overrun of this many periods stops the task
   std::uint32_t start_wait_ticks = 0; // give up waiting for the start command after this many (0: never)
   bool bus_telemetry = true;          // the timing and phase reports on the bus
+  bool profile = true;                // time each tick's parts (tick_profile.h) where the clock counts work
 };
 
 enum class AppEnd : std::uint8_t {
@@ -241,7 +213,10 @@ class ContactApp {
 
   ContactApp(can::CanTransport& bus, TickSource& ticks, Clock& clock, Console& console, const AppConfig& cfg)
       : bus_(bus), ticks_(ticks), clock_(clock), console_(console), cfg_(cfg), ctl_(make_wam4_model<S>()),
-        master_(bus, configured(ctl_, cfg), cfg.master) {}
+        master_(bus, configured(ctl_, cfg), cfg.master) {
+    if (cfg_.profile) master_.set_profiler(&clock_);
+    prof_mask_ = clock_.cycle_mask();
+  }
 
   // 1–5 of the header. `observer` (may be null) sees every TORQUE tick.
   AppEnd run(TickObserver<S>* observer) {
@@ -256,6 +231,7 @@ class ContactApp {
       say(l);
       return end_ = AppEnd::kPlanFailed;
     }
+    contact_ = HybridController<S>::prepare_plane_contact(seq_.plane_normal(), seq_.plane_point());
     // 2. Start-up.
     startup_ = master_.startup();
     if (!startup_.ok()) {
@@ -319,7 +295,7 @@ class ContactApp {
       const std::uint32_t us0 = clock_.now_us(), cy0 = clock_.cycles();
       Step st;
       control_tick(st);
-      const std::uint32_t work_us = clock_.now_us() - us0, work_cy = clock_.cycles() - cy0;
+      const std::uint32_t work_us = clock_.now_us() - us0, work_cy = (clock_.cycles() - cy0) & prof_mask_;
       if (observer) {
         TickRecord<S> rec;
         rec.k = k;
@@ -333,7 +309,11 @@ class ContactApp {
         observer->on_tick(rec);
       }
       ++counters_.ticks;
-      const std::uint32_t work = clock_.has_cycles() ? work_cy : work_us;
+      if (st.out.ran && cfg_.profile && clock_.has_cycles()) {
+        profile_all_.add(st.out.profile);
+        if (st.ref.contact) profile_force_.add(st.out.profile);
+      }
+      const std::uint32_t work = clock_.has_cycles() ? to_units(work_cy) : work_us;
       sec_worst = work > sec_worst ? work : sec_worst;
       sec_sum += work;
       ++sec_ticks;
@@ -376,6 +356,8 @@ class ContactApp {
         << counters_.missed_deadlines << " missed deadlines";
       say(l);
     }
+    report_profile("force-law", profile_force_);
+    report_profile("all", profile_all_);
     return end_;
   }
 
@@ -383,6 +365,10 @@ class ContactApp {
   const BusMasterCounters& master_counters() const { return master_.counters(); }
   const StartupReport& startup_report() const { return startup_; }
   const TaskSequence<S>& sequence() const { return seq_; }
+  // Each part of the ticks that ran (all), and of those that ran the force law (the contact
+  // phases: the constraint and the force reference on), in the clock's work counts.
+  const ProfileStats& profile_all() const { return profile_all_; }
+  const ProfileStats& profile_force_law() const { return profile_force_; }
   const HybridController<S>& controller() const { return ctl_; }
   AppEnd end() const { return end_; }
 
@@ -399,12 +385,44 @@ class ContactApp {
   // the image check can hold exactly this path to its budget and free of software double
   // (stack-depth --forbid; on the M4F double arithmetic is libgcc's __aeabi_d*).
   [[gnu::noinline]] void control_tick(Step& st) {
+    const bool prof = cfg_.profile;
+    std::uint32_t t0 = prof ? clock_.cycles() : 0u;
     st.ref = seq_.reference();
     apply_contact(st.ref);
+    const std::uint32_t ref_counts = prof ? (clock_.cycles() - t0) & prof_mask_ : 0u;
     master_.set_force_sensing(st.ref.sense_ft);
     st.out = master_.tick(st.ref.qd, st.ref.dqd, st.ref.ddqd, st.ref.wrench);
+    t0 = prof ? clock_.cycles() : 0u;
     st.fz = st.out.ran && st.ref.sense_ft ? -seq_.plane_normal().dot(st.out.wrench_measured.template head<3>()) : S(0);
     st.phase_changed = seq_.advance(1, period_, st.out.ran, st.fz, st.out.q);
+    if (prof) {
+      st.out.profile[TickPart::kSequence] = (clock_.cycles() - t0) & prof_mask_;
+      st.out.profile[TickPart::kReference] = ref_counts;
+    }
+  }
+
+  // Work counts in the clock's report unit (instructions under -icount), rounded.
+  std::uint32_t to_units(std::uint32_t counts) const {
+    return static_cast<std::uint32_t>(static_cast<float>(counts) * clock_.units_per_cycle() + 0.5f);
+  }
+
+  // "wam-app: profile <class> <part> mean M max X <unit>", a line per part and the total.
+  void report_profile(const char* cls, const ProfileStats& p) {
+    if (p.n() == 0) return;
+    {
+      Line l;
+      l << "wam-app: profile " << cls << ": " << p.n() << " ticks, in " << clock_.cycle_unit();
+      say(l);
+    }
+    for (int i = 0; i <= kTickParts; ++i) {
+      const bool total = i == kTickParts;
+      const TickPart part = total ? TickPart::kCount : static_cast<TickPart>(i);
+      Line l;
+      l << "wam-app: profile " << cls << " " << (total ? "total" : tick_part_name(part)) << " mean "
+        << static_cast<long>(to_units(total ? p.total_mean() : p.mean(part))) << " max "
+        << static_cast<long>(to_units(total ? p.total_max() : p.max(part)));
+      say(l);
+    }
   }
 
   static HybridController<S>& configured(HybridController<S>& ctl, const AppConfig& cfg) {
@@ -416,7 +434,7 @@ class ContactApp {
   }
 
   void apply_contact(const Reference<S>& ref) {
-    if (ref.contact && !ctl_.has_contact()) ctl_.set_plane_contact(seq_.plane_normal(), seq_.plane_point());
+    if (ref.contact && !ctl_.has_contact()) ctl_.set_contact(contact_);  // prepared in run(): a copy
     else if (!ref.contact && ctl_.has_contact()) ctl_.clear_contact();
   }
 
@@ -449,7 +467,7 @@ class ContactApp {
     const bool cy = clock_.has_cycles();
     Line l;
     l << "wam-app: " << ticks << " ticks in the last second, " << missed << " missed deadlines; tick " << static_cast<long>(mean)
-      << (cy ? " cycles mean, " : " us mean, ") << static_cast<long>(worst) << " max; " << phase_name(seq_.phase());
+      << " " << (cy ? clock_.cycle_unit() : "us") << " mean, " << static_cast<long>(worst) << " max; " << phase_name(seq_.phase());
     say(l);
     TimingReport tr;
     tr.ticks = static_cast<std::uint32_t>(ticks);
@@ -472,10 +490,13 @@ class ContactApp {
   Console& console_;
   AppConfig cfg_;
   HybridController<S> ctl_;
+  typename HybridController<S>::PreparedContact contact_;  // the task's plane (Eq. 40 done once)
   WamBusMaster<S> master_;
   TaskSequence<S> seq_;
   StartupReport startup_;
   AppCounters counters_;
+  ProfileStats profile_all_, profile_force_;
+  std::uint32_t prof_mask_ = 0xFFFFFFFFu;
   S period_ = S(1);
   AppEnd end_ = AppEnd::kNone;
 };

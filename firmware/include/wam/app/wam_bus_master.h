@@ -29,6 +29,8 @@
 #include <array>
 #include <cstdint>
 
+#include "wam/app/ports.h"
+#include "wam/app/tick_profile.h"
 #include "wam/can/can_transport.h"
 #include "wam/can/puck_protocol.h"
 #include "wam/core/hybrid_controller.h"
@@ -93,6 +95,7 @@ struct MasterTick {
   Vec6<S> wrench_measured = Vec6<S>::Zero();
   TickOutput<S> core;               // the core's output (valid when ran)
   std::array<std::int16_t, 4> puck_torque{};  // what was sent
+  TickProfile profile;              // decode … encode, with a profiler set (set_profiler); else 0
 };
 
 template <typename S>
@@ -221,6 +224,12 @@ class WamBusMaster {
   // Whether the next ticks ask the F/T sensor (only with use_force_sensor configured). Off, the
   // measured wrench is zero and no F/T frame is requested or awaited.
   void set_force_sensing(bool on) { sense_ft_ = on && cfg_.use_force_sensor; }
+  // Times each tick's parts (tick_profile.h: decode, estimate, wrench, core, encode) on the
+  // clock's work counter, into MasterTick::profile; null (the default) times nothing.
+  void set_profiler(Clock* clock) {
+    prof_ = clock != nullptr && clock->has_cycles() ? clock : nullptr;
+    prof_mask_ = prof_ ? prof_->cycle_mask() : 0u;
+  }
   bool force_sensing() const { return sense_ft_; }
 
   // One control tick with the desired trajectory and wrench (the TickInput's desired fields).
@@ -237,7 +246,7 @@ class WamBusMaster {
     std::uint32_t have = 0;
     const std::uint32_t want = 0xFu | (ft ? 0x30u : 0u);
     Vec3<S> force = Vec3<S>::Zero(), moment = Vec3<S>::Zero();
-    collect(want, have, [&](const can::CanFrame& f) {
+    auto take = [&](const can::CanFrame& f) {
       const can::IdFields id = can::decode_id(f.id);
       if (id.is_group && id.receiver_or_group == can::group::kPosition) {
         take_position(f, counts, have);
@@ -254,6 +263,11 @@ class WamBusMaster {
       } else {
         count_unexpected();
       }
+    };
+    collect(want, have, [&](const can::CanFrame& f) {
+      const std::uint32_t t0 = stamp();
+      take(f);
+      out.profile[TickPart::kDecode] += since(t0);
     });
     if (!sent || (have & want) != want) {
       for (int k = 0; k < 4; ++k)
@@ -263,14 +277,21 @@ class WamBusMaster {
       return out;
     }
     missed_ = 0;
+    std::uint32_t t0 = stamp();
     out.q = units_.counts_to_joint(counts);
     vel_.update(out.q);
     out.dq = vel_.velocity();
+    out.profile[TickPart::kEstimate] = since(t0);
+    ForwardKinematics<S, Q> fk;
     if (ft) {
-      const ForwardKinematics<S, Q> fk = forward_kinematics(ctl_.model(), out.q);
+      t0 = stamp();
+      fk = forward_kinematics(ctl_.model(), out.q);
       out.wrench_measured = contact_wrench_from_ft(fk.tool.R, force, moment);
+      out.profile[TickPart::kWrench] = since(t0);
     }
+    t0 = stamp();
     TickInput<S> in;
+    in.fk = ft ? &fk : nullptr;  // the core's own pose chain: computed once per tick
     in.q = out.q;
     in.dq = out.dq;
     in.qd = qd;
@@ -279,9 +300,12 @@ class WamBusMaster {
     in.wrench_measured = out.wrench_measured;
     in.wrench_desired = wrench_desired;
     out.core = ctl_.tick(in);
+    out.profile[TickPart::kCore] = since(t0);
+    t0 = stamp();
     const can::PuckTorques pt = units_.joint_torque_to_puck(out.core.tau);
     out.puck_torque = pt.units;
     last_torque_ = can::encode_packed_torques(pt.units, can::group::kLowerWam, t_id_).value;
+    out.profile[TickPart::kEncode] = since(t0);
     send(last_torque_);
     out.ran = true;
     ++counters_.complete_ticks;
@@ -325,6 +349,10 @@ class WamBusMaster {
   }
 
   void count_bad(can::ProtocolStatus) { ++counters_.malformed_frames; }
+
+  // The profiler's work counter (0 without one) and the counts since t0.
+  std::uint32_t stamp() { return prof_ ? prof_->cycles() : 0u; }
+  std::uint32_t since(std::uint32_t t0) { return prof_ ? (prof_->cycles() - t0) & prof_mask_ : 0u; }
 
   // A position reply (group 3) into counts/have (bit k: puck k+1); a duplicate or a malformed
   // reply is counted instead.
@@ -471,6 +499,8 @@ class WamBusMaster {
   can::CanFrame last_torque_{};
   int missed_ = 0;
   bool sense_ft_ = true;
+  Clock* prof_ = nullptr;
+  std::uint32_t prof_mask_ = 0;
   BusMasterCounters counters_;
 };
 

@@ -80,6 +80,10 @@ struct TickInput {
   Vec<S, Q> qd, dqd, ddqd;     // desired joint trajectory
   Vec6<S> wrench_measured;     // f̂c
   Vec6<S> wrench_desired;      // f̂cd
+  // The pose chain at q, when the caller has it already (the bus master computes it to turn the
+  // F/T reading into the base frame): the tick then does not compute it again. It must be
+  // forward_kinematics(model(), q) of this very q; null (the default): the tick computes it.
+  const ForwardKinematics<S, Q>* fk = nullptr;
 };
 
 template <typename S>
@@ -121,14 +125,33 @@ class HybridController {
   // zero or non-finite normal the contact is marked invalid and every tick faults until a valid
   // contact is set or the contact is cleared.
   Status set_plane_contact(const Vec3<S>& normal, const Vec3<S>& point) {
+    return set_contact(prepare_plane_contact(normal, point));
+  }
+
+  // A plane contact's set-up, made once (Eq. 40's Ωmo and Ωfo are 6×6 products: thousands of
+  // instructions on the MCU) and switched on later in a tick at the cost of a copy: the
+  // application prepares its plane before the task, then sets it at touch-down.
+  struct PreparedContact {
+    Status status = Status::kOk;
+    PlaneContact<S> plane;
+    Mat6<S> omega_mo = Mat6<S>::Identity(), omega_fo = Mat6<S>::Zero();
+  };
+  static PreparedContact prepare_plane_contact(const Vec3<S>& normal, const Vec3<S>& point) {
+    PreparedContact c;
+    c.status = make_plane_contact(normal, point, c.plane);
+    if (c.status != Status::kOk) return c;
+    c.omega_mo = omega_mo(c.plane.frames);  // Eq. 40, once per contact
+    c.omega_fo = omega_fo(c.plane.frames);
+    return c;
+  }
+  Status set_contact(const PreparedContact& c) {
     reset_integral();
-    PlaneContact<S> pc;
-    contact_status_ = make_plane_contact(normal, point, pc);
+    contact_status_ = c.status;
     has_contact_ = true;
     if (contact_status_ != Status::kOk) return contact_status_;
-    plane_ = pc;
-    omega_mo_ = omega_mo(pc.frames);  // Eq. 40, once per contact
-    omega_fo_ = omega_fo(pc.frames);
+    plane_ = c.plane;
+    omega_mo_ = c.omega_mo;
+    omega_fo_ = c.omega_fo;
     return Status::kOk;
   }
 
@@ -221,7 +244,8 @@ TickOutput<S> HybridController<S>::tick(const TickInput<S>& in) {
     faults |= Status::kJointLimit;
   if (is_fault(faults)) return safe(in, faults);
 
-  const ControlTerms<S, Q> m = update_control_terms(model_, in.q, in.dq, model_.gravity);
+  const ControlTerms<S, Q> m = in.fk ? update_control_terms(model_, *in.fk, in.dq, model_.gravity)
+                                    : update_control_terms(model_, in.q, in.dq, model_.gravity);
   const PinvResult<S, Q> pinv = damped_pinv<S, Q>(m.J, cfg_.pinv);
   out.jacobian_min_eig = pinv.min_eig_bound;
   out.damping_sq = pinv.damping_sq;

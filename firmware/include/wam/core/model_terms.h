@@ -23,16 +23,23 @@ struct ModelTerms : ControlTerms<S, N> {
   Vec6<S> jdot_qdot;    // J̇ q̇
 };
 
+// From the pose chain fk = forward_kinematics(m, q), when the caller has it.
 template <typename S, int N>
-ControlTerms<S, N> update_control_terms(const RobotModel<S, N>& m, const Vec<S, N>& q, const Vec<S, N>& dq,
-                                        const Vec3<S>& gravity) {
+ControlTerms<S, N> update_control_terms(const RobotModel<S, N>& m, const ForwardKinematics<S, N>& fk,
+                                        const Vec<S, N>& dq, const Vec3<S>& gravity) {
   ControlTerms<S, N> t;
-  t.fk = forward_kinematics(m, q);
+  t.fk = fk;
   t.J = jacobian(t.fk);
   const LinkInertiasWorld<S, N> w = link_inertias_world(m, t.fk);
   t.H = mass_matrix(m, t.fk, w);
   t.C = bias_forces(m, t.fk, w, dq, gravity);
   return t;
+}
+
+template <typename S, int N>
+ControlTerms<S, N> update_control_terms(const RobotModel<S, N>& m, const Vec<S, N>& q, const Vec<S, N>& dq,
+                                        const Vec3<S>& gravity) {
+  return update_control_terms(m, forward_kinematics(m, q), dq, gravity);
 }
 
 template <typename S, int N>
