@@ -84,6 +84,11 @@ endfunction()
 # Budgets, stated in the README ("MCU target"), checked by ctest on every cross build.
 set(WAM_FLASH_BUDGET 131072 CACHE STRING "flash bytes an image may use (of 1 MiB)")
 set(WAM_RAM_BUDGET 8192 CACHE STRING "static RAM bytes (.data + .bss) an image may use (of 128 KiB)")
+# The application images (wam_fw, wam_pil) carry the task's planner (its plan at init, in
+# software double) and the UART rings besides the core: 131,276 B of flash and 9,132 B of RAM
+# (wam_fw, December 2026).
+set(WAM_APP_FLASH_BUDGET 163840 CACHE STRING "flash bytes of an application image (wam_fw, wam_pil), of 1 MiB")
+set(WAM_APP_RAM_BUDGET 12288 CACHE STRING "static RAM bytes of an application image (wam_fw, wam_pil), of 128 KiB")
 set(WAM_TICK_INSTRUCTION_BUDGET 6000 CACHE STRING "instructions per hybrid tick on the Cortex-M4F (QEMU -icount)")
 set(WAM_TICK_STACK_BUDGET 3072 CACHE STRING "worst-case stack bytes of HybridController<float>::tick")
 set(WAM_IMAGE_STACK_BUDGET 8192 CACHE STRING "worst-case stack bytes of a whole image (16 KiB reserved)")
@@ -175,27 +180,61 @@ if(NOT WAM_MCU_CORE STREQUAL "cortex-m4f")
   return()
 endif()
 
-# The board firmware: the bus master on bxCAN, ticked by TIM2, logging on USART2. In QEMU (no
-# RCC or bxCAN model) it must report the missing controller and stay safe, not hang or fault.
-wam_image(wam_fw SOURCES stm32f4/firmware_main.cpp)
+# The board firmware: the application on bxCAN, ticked by TIM2, its console on USART2
+# (stm32f4/app_shell.cpp, shared with wam_pil). In QEMU (no RCC or bxCAN model) it must report
+# the missing controller and stay safe, not hang or fault.
+wam_image(wam_fw SOURCES stm32f4/firmware_main.cpp stm32f4/app_shell.cpp)
 add_test(NAME firmware_qemu COMMAND ${PROJECT_SOURCE_DIR}/tests/mcu/firmware_qemu.sh
          ${PROJECT_SOURCE_DIR}/scripts/run-qemu $<TARGET_FILE:wam_fw> ${CMAKE_CURRENT_BINARY_DIR}/firmware_qemu)
 set_tests_properties(firmware_qemu PROPERTIES LABELS "mcu;qemu;firmware" TIMEOUT 120)
-# The bus master calls the CAN interface's virtuals: the bxCAN driver's; the driver calls its
-# clock (now_us) and its PollHook, which is a host test's hook, null on the target. The
-# application calls its ports' virtuals: the bxCAN driver, TIM2's tick source, the clock and the
-# UART console of firmware_main.cpp (its tick observer is null on the board).
-# The application's control tick (ContactApp<float>::control_tick: reference, master tick,
-# core, phase checks) is held to 4 KiB of stack and to no software double (no __aeabi_d*
+# The bus master calls the CAN interface's virtuals: the bxCAN driver's (wam_fw) or the SLCAN
+# stream's (wam_pil); the driver calls its clock (now_us) and its PollHook, which is a host
+# test's hook, null on the target. The application calls its ports' virtuals: the bus, the
+# tick source, the clock and the UART console (app_shell.cpp; its tick observer is null on the
+# board). The application's control tick (ContactApp<float>::control_tick: reference, master
+# tick, core, phase checks) is held to 4 KiB of stack and to no software double (no __aeabi_d*
 # reachable from it: the M4F's FPU is single precision; the plan's double work is at init).
-wam_image_checks(wam_fw STACK_ARGS
+set(_wam_app_stack_args
   --root "ContactApp<float>::control_tick" --budget "ContactApp<float>::control_tick=4096"
   --forbid "ContactApp<float>::control_tick=^__aeabi_d|^(sin|cos|sqrt|atan2|acos|remainder|exp)$"
-  --root TIM2_IRQHandler --root CAN1_RX0_IRQHandler --root CAN1_SCE_IRQHandler
+  --root USART2_IRQHandler
   --indirect "^Reset_Handler$=^_GLOBAL__sub_I_"
+  --indirect "ContactApp<float>::=UartConsole::")
+wam_image_checks(wam_fw FLASH_BUDGET ${WAM_APP_FLASH_BUDGET} RAM_BUDGET ${WAM_APP_RAM_BUDGET} STACK_ARGS ${_wam_app_stack_args}
+  --root TIM2_IRQHandler --root CAN1_RX0_IRQHandler --root CAN1_SCE_IRQHandler
   --indirect "WamBusMaster<float>::=BxCan::(send|receive)\\("
-  --indirect "ContactApp<float>::=BxCan::(send|receive)\\(|Tim2Ticks::wait_next|BoardClock::|UartConsole::"
+  --indirect "ContactApp<float>::=BxCan::(send|receive)\\(|Tim2Ticks::wait_next|BoardClock::"
+  --indirect "WamBusMaster<float>::=BoardClock::cycles"
   --indirect "BxCan::=now_us\\(" --indirect "init_clock=" --indirect "BxCan::(init|on_rx0_irq|recover)=")
+
+# The processor-in-the-loop image: wam_fw's application and shell with the bus as SLCAN on
+# USART1 and lockstep pacing (stm32f4/pil_main.cpp). scripts/pil runs it in QEMU against
+# wam-sim --slcan and compares it with the same task on the host (ctest pil, below).
+wam_image(wam_pil SOURCES stm32f4/pil_main.cpp stm32f4/app_shell.cpp)
+wam_image_checks(wam_pil FLASH_BUDGET ${WAM_APP_FLASH_BUDGET} RAM_BUDGET ${WAM_APP_RAM_BUDGET} STACK_ARGS ${_wam_app_stack_args}
+  --root USART1_IRQHandler
+  --indirect "WamBusMaster<float>::=SlcanStream::(send|receive)\\("
+  --indirect "ContactApp<float>::=SlcanStream::(send|receive)\\(|Lockstep::wait_next|IcountClock::"
+  --indirect "WamBusMaster<float>::=IcountClock::cycles"
+  --indirect "SlcanStream::=LinkStream::" --indirect "init_clock=")
+
+# Processor in the loop (scripts/pil): wam_pil in QEMU (-icount) drives the virtual WAM of the
+# host build's wam-sim over the SLCAN link through the whole task, then is compared with the
+# same task on the host (wam-sim --membus --float: the metrics within 1 %; wam-ctrl --replay of
+# the run: every torque within 2 puck units), with 0 held ticks and 0 missed deadlines, and its
+# master tick held to the budget below on every force-law tick. pil_broken_link: the virtual
+# WAM falls silent mid-path; the firmware must end in zero torque and IDLE on the link within
+# its missed-tick count. The host tools come from the release build (scripts/test builds them
+# first); without them the tests fail and say so.
+set(WAM_HOST_TOOLS_DIR "${PROJECT_SOURCE_DIR}/build/release/host_sim" CACHE PATH "where wam-sim and wam-ctrl of the host build are (scripts/pil)")
+set(WAM_PIL_TICK_MEAN_BUDGET 8000 CACHE STRING "mean instructions of the M4F master tick on force-law ticks (PIL)")
+set(WAM_PIL_TICK_MAX_BUDGET 9500 CACHE STRING "max instructions of the M4F master tick on force-law ticks (PIL)")
+set(_pil_args --fw $<TARGET_FILE:wam_pil> --wam-sim ${WAM_HOST_TOOLS_DIR}/wam-sim --wam-ctrl ${WAM_HOST_TOOLS_DIR}/wam-ctrl
+    --budget-mean ${WAM_PIL_TICK_MEAN_BUDGET} --budget-max ${WAM_PIL_TICK_MAX_BUDGET} --timeout 600)
+add_test(NAME pil COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/pil ${_pil_args} --out ${CMAKE_CURRENT_BINARY_DIR}/pil)
+add_test(NAME pil_broken_link COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/pil ${_pil_args} --broken-link 2.2
+         --out ${CMAKE_CURRENT_BINARY_DIR}/pil_broken_link)
+set_tests_properties(pil pil_broken_link PROPERTIES LABELS "mcu;qemu;pil" TIMEOUT 900 COST 100)
 
 # The link-map check must be able to fail: a probe image that links the allocator, printf and
 # __cxa_throw, which scripts/check-image has to reject (exit 1, naming each).

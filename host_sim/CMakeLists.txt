@@ -15,6 +15,7 @@ add_library(wam_host_io STATIC
   src/socketcan.cpp
   src/bus_recorder.cpp
   src/slcan_port.cpp
+  src/replay.cpp
 )
 target_include_directories(wam_host_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(wam_host_io PUBLIC wam::core)

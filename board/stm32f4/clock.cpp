@@ -55,6 +55,7 @@ ClockReport init_clock(RccRegs& rcc, FlashRegs& flash, const ClockConfig& c, std
   r.step = ClockStep::kDone;
   r.sysclk_hz = c.sysclk_hz();
   r.pclk1_hz = c.pclk1_hz();
+  r.pclk2_hz = c.pclk2_hz();
   r.apb1_timer_hz = c.apb1_timer_hz();
   return r;
 }

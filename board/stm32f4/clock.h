@@ -181,6 +181,7 @@ struct ClockReport {
   ClockStep step = ClockStep::kBadConfig;
   std::uint32_t sysclk_hz = 16000000u;  // what the core runs at afterwards (HSI on failure)
   std::uint32_t pclk1_hz = 16000000u;
+  std::uint32_t pclk2_hz = 16000000u;  // APB2: USART1, USART6
   std::uint32_t apb1_timer_hz = 16000000u;
 };
 

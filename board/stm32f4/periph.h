@@ -1,5 +1,5 @@
-// The small peripherals of the board image: the control-tick timer (TIM2), the UART log
-// (USART2, PA2 TX), the DWT cycle counter and the NVIC. Register-level, on the structs of
+// The small peripherals of the board images: the control-tick timer (TIM2), the DWT cycle
+// counter and the NVIC (the UARTs: uart.h). Register-level, on the structs of
 // regs.h, so host tests can lay them over RAM.
 #pragma once
 
@@ -48,56 +48,12 @@ inline bool tick_timer_fired(TimRegs& t) {
   return true;
 }
 
-// ---- USART: a blocking log, 8N1 ----------------------------------------------------------------
-// BRR for OVER8 = 0: USARTDIV = f / (16 · baud) as 12.4 fixed point, rounded.
-constexpr std::uint32_t usart_brr(std::uint32_t pclk_hz, std::uint32_t baud) {
-  return baud == 0 ? 0u : (pclk_hz + baud / 2u) / baud;
+// ---- GPIO: a pin on one of its alternate functions (AF0-AF15), at very high speed ---------------
+inline void alternate_function(GpioRegs& g, int pin, std::uint32_t af) {
+  g.MODER = (g.MODER & ~(3u << (2 * pin))) | (gpio::kModeAlternate << (2 * pin));
+  g.OSPEEDR = g.OSPEEDR | (3u << (2 * pin));
+  g.AFR[pin / 8] = (g.AFR[pin / 8] & ~(0xFu << (4 * (pin % 8)))) | (af << (4 * (pin % 8)));
 }
-static_assert(usart_brr(42000000u, 115200u) == 0x16Du);
-
-class UartLog {
- public:
-  explicit UartLog(UsartRegs& u, std::uint32_t max_polls = 20000) : u_(u), max_polls_(max_polls) {}
-  void init(std::uint32_t pclk_hz, std::uint32_t baud) {
-    u_.CR1 = 0u;
-    u_.BRR = usart_brr(pclk_hz, baud);
-    u_.CR2 = 0u;
-    u_.CR3 = 0u;
-    u_.CR1 = usart::CR1_UE.mask() | usart::CR1_TE.mask();
-  }
-  // Writes the string; each byte waits for TXE at most max_polls times, so a UART that is absent
-  // or stuck costs bounded time (and the bytes it drops are counted), never a hang.
-  void write(const char* s) {
-    for (; *s != '\0'; ++s) {
-      std::uint32_t i = 0;
-      while ((u_.SR & usart::SR_TXE.mask()) == 0u && i < max_polls_) ++i;
-      if (i == max_polls_) {
-        ++dropped_;
-        continue;
-      }
-      u_.DR = static_cast<std::uint8_t>(*s);
-    }
-  }
-  std::uint32_t dropped() const { return dropped_; }
-
-  // The receiver (the console's commands): RE on, then read() polls for one byte. An overrun
-  // (ORE: bytes came faster than they were read) is cleared by the SR-then-DR read and counted.
-  void enable_rx() { u_.CR1 = u_.CR1 | usart::CR1_RE.mask(); }
-  bool read(char& ch) {
-    const std::uint32_t sr = u_.SR;
-    if ((sr & usart::SR_ORE.mask()) != 0u) ++overruns_;
-    if ((sr & (usart::SR_RXNE.mask() | usart::SR_ORE.mask())) == 0u) return false;
-    ch = static_cast<char>(u_.DR & 0xFFu);
-    return (sr & usart::SR_RXNE.mask()) != 0u;
-  }
-  std::uint32_t overruns() const { return overruns_; }
-
- private:
-  UsartRegs& u_;
-  std::uint32_t overruns_ = 0;
-  std::uint32_t max_polls_;
-  std::uint32_t dropped_ = 0;
-};
 
 // ---- DWT cycle counter ------------------------------------------------------------------------
 // Enables CYCCNT; present() is false where it does not count (QEMU reads 0, a part without it

@@ -174,7 +174,8 @@ struct UsartRegs {
 };
 namespace usart {
 constexpr Field SR_ORE = bit(3), SR_RXNE = bit(5), SR_TC = bit(6), SR_TXE = bit(7);
-constexpr Field CR1_RE = bit(2), CR1_TE = bit(3), CR1_M = bit(12), CR1_UE = bit(13), CR1_OVER8 = bit(15);
+constexpr Field CR1_RE = bit(2), CR1_TE = bit(3), CR1_RXNEIE = bit(5), CR1_TCIE = bit(6), CR1_TXEIE = bit(7), CR1_M = bit(12),
+                CR1_UE = bit(13), CR1_OVER8 = bit(15);
 constexpr Field BRR_FRACTION{0, 4}, BRR_MANTISSA{4, 12};
 }  // namespace usart
 

@@ -13,6 +13,7 @@ void CAN1_RX0_IRQHandler() __attribute__((weak, alias("Unclaimed_IRQHandler")));
 void CAN1_RX1_IRQHandler() __attribute__((weak, alias("Unclaimed_IRQHandler")));
 void CAN1_SCE_IRQHandler() __attribute__((weak, alias("Unclaimed_IRQHandler")));
 void TIM2_IRQHandler() __attribute__((weak, alias("Unclaimed_IRQHandler")));
+void USART1_IRQHandler() __attribute__((weak, alias("Unclaimed_IRQHandler")));
 void USART2_IRQHandler() __attribute__((weak, alias("Unclaimed_IRQHandler")));
 
 void Unclaimed_IRQHandler() { Default_Handler(); }
@@ -32,6 +33,7 @@ constexpr wam::board::VectorTable<wam::board::stm32f4::irq::kCount> make_vectors
   t.irq[irq::kCan1Rx1] = CAN1_RX1_IRQHandler;
   t.irq[irq::kCan1Sce] = CAN1_SCE_IRQHandler;
   t.irq[irq::kTim2] = TIM2_IRQHandler;
+  t.irq[irq::kUsart1] = USART1_IRQHandler;
   t.irq[irq::kUsart2] = USART2_IRQHandler;
   return t;
 }

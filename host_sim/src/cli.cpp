@@ -104,9 +104,19 @@ e.g. wam-ctrl, and --controller/--compare do not apply):
   --slcan SPEC          the same on an SLCAN line: a USB-serial CAN adapter (/dev/ttyACM0), a pty,
                         unix:PATH (connect) or listen:PATH (wait up to --wait for the master, e.g.
                         wam-ctrl --slcan unix:PATH, or the processor-in-the-loop firmware's QEMU)
+  --membus              serve it on the in-memory bus to the firmware application (the very
+                        ContactApp of the board and wam-ctrl, core in float with --float) run in
+                        this process, in lockstep: the run the processor-in-the-loop image must
+                        match (scripts/pil); also writes ctrl.csv (the application's ticks)
+  --sequence KIND       --membus: full (default: approach, contact, the path, lift-off, back) or
+                        path (the paper's experiment alone)
   --time MODE           lockstep (default: the plant advances one control period per torque
                         frame) or realtime (the plant follows the wall clock)
   --wait S              give up when no bus master has spoken within S seconds (default 10)
+  --candump FILE        write every frame the virtual WAM hears and sends (candump -l format)
+  --silent-after S      a broken link: after S seconds of the virtual WAM's time it answers
+                        nothing more (it still hears, logs and obeys), as when the line from
+                        the arm to the master breaks
 
 Output:
   --out DIR             output directory (default out/wam-sim; created if missing)
@@ -138,6 +148,7 @@ bool parse_cli(const std::vector<std::string>& args, CliOptions* o, std::string*
   }
   double duration = -1.0;
   std::string can_only;  // a --can option given without --can
+  std::string membus_only, serve_only;  // an option of --membus alone; of any served bus
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     if (a == "-h" || a == "--help") {
@@ -148,6 +159,7 @@ bool parse_cli(const std::vector<std::string>& args, CliOptions* o, std::string*
     if (a == "--compare") { o->compare = true; continue; }
     if (a == "--float") { c.use_float = true; continue; }
     if (a == "--fixed") { c.use_fixed = true; continue; }
+    if (a == "--membus") { o->membus = true; continue; }
     if (a == "--no-quantise") { c.sensors.quantise_encoders = false; c.sensors.quantise_ft = false; continue; }
     if (a == "--no-log") { o->write_log = false; continue; }
     if (a == "--progress") { o->progress = 1; continue; }
@@ -159,7 +171,7 @@ bool parse_cli(const std::vector<std::string>& args, CliOptions* o, std::string*
                      "--noise", "--ripple", "--ripple-periods", "--coulomb", "--viscous", "--mass-scale",
                      "--rotor-scale", "--model-rotor-scale", "--payload", "--model-payload", "--elbow-mass",
                      "--model-elbow-mass", "--ft-noise", "--sensor-delay", "--velocity-cutoff", "--out", "--can", "--slcan",
-                     "--time", "--wait"},
+                     "--time", "--wait", "--sequence", "--candump", "--silent-after"},
                     error))
       return false;
     const std::string& v = args[i];
@@ -256,12 +268,29 @@ bool parse_cli(const std::vector<std::string>& args, CliOptions* o, std::string*
       can_only = a;
       if (!to_double(v, &d) || d <= 0.0 || d > 86400.0) return bad_value("expected seconds within (0, 86400]");
       o->can_wait_s = d;
+    } else if (a == "--sequence") {
+      membus_only = a;
+      if (v == "full") o->membus_path_only = false;
+      else if (v == "path") o->membus_path_only = true;
+      else return bad_value("expected full or path");
+    } else if (a == "--candump") {
+      serve_only = a;
+      if (v.empty()) return bad_value("expected a file name");
+      o->candump_path = v;
+    } else if (a == "--silent-after") {
+      serve_only = a;
+      if (!to_double(v, &d) || d < 0.0 || d > 86400.0) return bad_value("expected seconds within [0, 86400]");
+      o->silent_after_s = d;
     }
   }
   if (duration > 0.0) c.task.duration_s = duration;  // whichever order --task and --duration came in
-  if (!o->can_iface.empty() && !o->slcan.empty()) return bad("--can and --slcan exclude each other (one bus)");
+  const int buses = !o->can_iface.empty() + !o->slcan.empty() + o->membus;
+  if (buses > 1) return bad("--can, --slcan and --membus exclude each other (one bus)");
   if (o->can_iface.empty() && o->slcan.empty() && !can_only.empty())
     return bad("option '" + can_only + "' needs --can IFACE (or --slcan SPEC)");
+  if (!o->membus && !membus_only.empty()) return bad("option '" + membus_only + "' needs --membus");
+  if (buses == 0 && !serve_only.empty()) return bad("option '" + serve_only + "' needs --can, --slcan or --membus");
+  if (o->membus && o->compare) return bad("--compare runs the simulator's controllers; it does not go with --membus");
   if (c.use_float && c.use_fixed) return bad("--float and --fixed exclude each other (one scalar for the core)");
   if ((!o->can_iface.empty() || !o->slcan.empty()) && o->compare)
     return bad("--compare runs controllers in-process; it does not go with --can or --slcan");

@@ -36,9 +36,13 @@ start).
 Commands on stdin (one per line): start, idle (stop now: zero torque, IDLE), status.
 
   --can IFACE           SocketCAN interface (can0, vcan0)
+  --replay FILE         or a recorded bus played back: the arm's replies of a candump -l log taken
+                        at the arm's side (wam-sim --candump), handed up as the application asks
+                        for them, lockstep: what this build commands on the inputs of that run
+                        (scripts/pil compares the M4F's torques with the host's this way)
   --slcan SPEC          or an SLCAN line: a USB-serial CAN adapter (/dev/ttyACM0, set to 1 Mbit/s),
                         a pty, unix:PATH or listen:PATH (a UNIX socket; the processor-in-the-loop
-                        link). One of --can and --slcan is required
+                        link). One of --can, --slcan and --replay is required
   --autostart           start without waiting for 'start' on stdin (scripts, tests)
   --sequence KIND       full (default) or path (the paper's experiment alone)
   --task NAME           paper (1 s path, default) or long (5 s)
@@ -77,6 +81,7 @@ bool parse_ctrl_cli(const std::vector<std::string>& args, CtrlOptions* o, std::s
     return false;
   };
   double duration = -1.0;
+  bool time_given = false;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     if (a == "-h" || a == "--help") {
@@ -90,7 +95,7 @@ bool parse_ctrl_cli(const std::vector<std::string>& args, CtrlOptions* o, std::s
     if (a == "--quiet") { o->quiet = true; continue; }
     if (a == "--autostart") { o->autostart = true; continue; }
     if (!next_value(args, i,
-                    {"--can", "--slcan", "--sequence", "--task", "--duration", "--rate", "--time", "--reply-timeout", "--max-missed", "--max-late", "--out",
+                    {"--can", "--slcan", "--replay", "--sequence", "--task", "--duration", "--rate", "--time", "--reply-timeout", "--max-missed", "--max-late", "--out",
                      "--candump"},
                     error))
       return false;
@@ -104,6 +109,9 @@ bool parse_ctrl_cli(const std::vector<std::string>& args, CtrlOptions* o, std::s
     } else if (a == "--slcan") {
       if (v.empty() || v.size() > 200) return bad_value("expected a device, unix:PATH or listen:PATH");
       o->slcan = v;
+    } else if (a == "--replay") {
+      if (v.empty()) return bad_value("expected a candump -l file");
+      o->replay = v;
     } else if (a == "--sequence") {
       if (v == "full") o->sequence.path_only = false;
       else if (v == "path") o->sequence.path_only = true;
@@ -119,6 +127,7 @@ bool parse_ctrl_cli(const std::vector<std::string>& args, CtrlOptions* o, std::s
       if (!to_double(v, &d) || d < 50.0 || d > 2000.0) return bad_value("expected Hz within [50, 2000]");
       o->rate_hz = d;
     } else if (a == "--time") {
+      time_given = true;
       if (v == "realtime") o->realtime = true;
       else if (v == "lockstep") o->realtime = false;
       else return bad_value("expected realtime or lockstep");
@@ -140,8 +149,14 @@ bool parse_ctrl_cli(const std::vector<std::string>& args, CtrlOptions* o, std::s
     }
   }
   if (duration > 0.0) o->task.duration_s = duration;
-  if (!o->iface.empty() && !o->slcan.empty()) return bad("--can and --slcan exclude each other (one bus)");
-  if (o->iface.empty() && o->slcan.empty()) return bad("--can IFACE or --slcan SPEC is required (e.g. --can vcan0)");
+  const int buses = !o->iface.empty() + !o->slcan.empty() + !o->replay.empty();
+  if (buses > 1) return bad("--can, --slcan and --replay exclude each other (one bus)");
+  if (buses == 0) return bad("--can IFACE, --slcan SPEC or --replay FILE is required (e.g. --can vcan0)");
+  if (!o->replay.empty()) {
+    if (time_given && o->realtime) return bad("--replay runs in lockstep (the log sets the pace); --time realtime does not go with it");
+    o->realtime = false;
+    o->iface = "replay";
+  }
   if (o->iface.empty()) o->iface = "slcan";
   return true;
 }

@@ -12,6 +12,7 @@
 #include "wam/sim/bus_recorder.h"
 #include "wam/sim/cli_util.h"
 #include "wam/sim/ctrl_app.h"
+#include "wam/sim/replay.h"
 #include "wam/sim/slcan_port.h"
 #include "wam/sim/socketcan.h"
 
@@ -62,13 +63,25 @@ int main(int argc, char** argv) {
   wam::can::CanStatus st = wam::can::CanStatus::kOk;
   std::unique_ptr<SocketCan> sock;
   std::unique_ptr<SlcanPort> line;
-  if (o.slcan.empty()) sock = SocketCan::open(o.iface, &st, &error);
-  else line = SlcanPort::open(o.slcan, 115200, o.slcan.rfind("unix:", 0) != 0 && o.slcan.rfind("listen:", 0) != 0, &st, &error);
-  if (!sock && !line) {
+  std::unique_ptr<ReplayTransport> replay;
+  if (!o.replay.empty()) {
+    replay = ReplayTransport::open(o.replay, &error);
+    if (!replay) {
+      std::cerr << "wam-ctrl: " << error << "\n";
+      return 2;
+    }
+  } else if (o.slcan.empty()) {
+    sock = SocketCan::open(o.iface, &st, &error);
+  } else {
+    line = SlcanPort::open(o.slcan, 115200, o.slcan.rfind("unix:", 0) != 0 && o.slcan.rfind("listen:", 0) != 0, &st, &error);
+  }
+  if (!sock && !line && !replay) {
     std::cerr << "wam-ctrl: " << error << "\n";
     return 3;
   }
-  wam::can::CanTransport& port = sock ? static_cast<wam::can::CanTransport&>(*sock) : *line;
+  wam::can::CanTransport& port = replay ? static_cast<wam::can::CanTransport&>(*replay)
+                                 : sock ? static_cast<wam::can::CanTransport&>(*sock)
+                                        : *line;
   BusRecorder bus(port, o.iface);
   if (o.write_candump) bus.log_to(&dump);
 
@@ -88,6 +101,17 @@ int main(int argc, char** argv) {
   if (!r.error.empty()) {
     std::cerr << "wam-ctrl: " << r.error << "\n";
     return 2;
+  }
+  if (replay) {
+    if (!o.quiet || replay->diverged())
+      std::printf("wam-ctrl --replay %s: %ld of the log's master frames matched, %ld replies handed up, %zu log frames left%s\n",
+                  o.replay.c_str(), replay->matched(), replay->replies_delivered(), replay->remaining(),
+                  replay->extra_sent() ? ", and frames sent past the log's end" : "");
+    if (replay->diverged()) {
+      std::fprintf(stderr, "wam-ctrl: the replay diverged at log frame %zu: the log has id 0x%03X, this build sent 0x%03X\n",
+                   replay->diverged_at() + 1, replay->diverged_expected_id(), replay->diverged_got_id());
+      return 1;
+    }
   }
   if (!r.started) {
     std::cerr << "wam-ctrl: the arm on " << (o.slcan.empty() ? o.iface : o.slcan) << " did not start: " << describe_startup_failure(r.startup) << "\n";

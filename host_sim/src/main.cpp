@@ -12,9 +12,12 @@
 #include <string>
 #include <vector>
 
+#include "wam/sim/bus_recorder.h"
 #include "wam/sim/can_server.h"
-#include "wam/sim/slcan_port.h"
 #include "wam/sim/cli.h"
+#include "wam/sim/ctrl_app.h"
+#include "wam/sim/memory_bus.h"
+#include "wam/sim/slcan_port.h"
 #include "wam/sim/socketcan.h"
 
 namespace fs = std::filesystem;
@@ -109,6 +112,59 @@ double monotonic_s() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
+// --silent-after: the virtual WAM's side of a link that breaks towards the master. Once
+// silenced, what the WAM sends is dropped (counted); it still hears everything.
+class Silencer final : public wam::can::CanTransport {
+ public:
+  explicit Silencer(wam::can::CanTransport& inner) : inner_(inner) {}
+  wam::can::CanStatus send(const wam::can::CanFrame& f) override {
+    if (!silent_) return inner_.send(f);
+    ++dropped_;
+    return wam::can::CanStatus::kOk;
+  }
+  wam::can::CanStatus receive(wam::can::CanFrame& f, std::uint32_t timeout_us) override { return inner_.receive(f, timeout_us); }
+  // Silent from the first check at or after `after_s` of the WAM's time (negative: never).
+  void check(double wam_time_s, double after_s) {
+    if (after_s >= 0.0 && !silent_ && wam_time_s >= after_s) {
+      silent_ = true;
+      silent_at_s_ = wam_time_s;
+    }
+  }
+  bool silent() const { return silent_; }
+  double silent_at_s() const { return silent_at_s_; }
+  long dropped() const { return dropped_; }
+
+ private:
+  wam::can::CanTransport& inner_;
+  bool silent_ = false;
+  double silent_at_s_ = 0.0;
+  long dropped_ = 0;
+};
+
+// The WAM side of a served bus: the port, a recorder for --candump, the silencer.
+struct WamSide {
+  BusRecorder rec;
+  Silencer sil;
+  std::ofstream dump;
+  WamSide(wam::can::CanTransport& port, const std::string& name) : rec(port, name), sil(rec) {}
+  bool open_dump(const CliOptions& o) {
+    if (o.candump_path.empty()) return true;
+    dump.open(o.candump_path);
+    if (!dump) {
+      std::cerr << "wam-sim: cannot write " << o.candump_path << "\n";
+      return false;
+    }
+    rec.log_to(&dump);
+    return true;
+  }
+  std::string json(const CliOptions& o) const {
+    char b[200];
+    std::snprintf(b, sizeof b, "  \"silence\": {\"after_s\": %.6g, \"silent\": %s, \"at_s\": %.6f, \"replies_dropped\": %ld},\n",
+                  o.silent_after_s, sil.silent() ? "true" : "false", sil.silent_at_s(), sil.dropped());
+    return b;
+  }
+};
+
 int serve_can(const CliOptions& o, const fs::path& dir) {
   wam::can::CanStatus st = wam::can::CanStatus::kOk;
   std::string error;
@@ -127,7 +183,10 @@ int serve_can(const CliOptions& o, const fs::path& dir) {
     std::cerr << "wam-sim: " << error << "\n";
     return st == wam::can::CanStatus::kNoInterface && !o.slcan.empty() && o.slcan.rfind("listen:", 0) == 0 ? 4 : 3;
   }
-  wam::can::CanTransport& port = sock ? static_cast<wam::can::CanTransport&>(*sock) : *line;
+  wam::can::CanTransport& raw_port = sock ? static_cast<wam::can::CanTransport&>(*sock) : *line;
+  WamSide side(raw_port, bus_name);
+  if (!side.open_dump(o)) return 2;
+  wam::can::CanTransport& port = side.sil;
   auto wait_readable = [&](std::uint32_t us) { return sock ? sock->wait_readable(us) : line->wait_readable(us); };
   std::ofstream csv;
   if (o.write_log) {
@@ -165,6 +224,7 @@ int serve_can(const CliOptions& o, const fs::path& dir) {
     }
     const double now = monotonic_s();
     srv->step(now);
+    side.sil.check(srv->wam().time(), o.silent_after_s);
     const long f = srv->wam().counters().frames_received;
     if (f != frames) {
       frames = f;
@@ -208,8 +268,8 @@ int serve_can(const CliOptions& o, const fs::path& dir) {
                 k.frames_received, k.sent_frames, k.torque_frames, k.torque_frames_ignored_idle, k.malformed(),
                 k.unknown_property, k.frames_not_for_us, k.watchdog_trips, sock ? sock->error_frames() : 0L);
   std::ofstream js(dir / "summary.json");
-  write_summary_json(js, o.sim, m, extra);
-  if (!js || (o.write_log && !csv.flush())) {
+  write_summary_json(js, o.sim, m, extra + side.json(o));
+  if (!js || (o.write_log && !csv.flush()) || (side.dump.is_open() && !side.dump.flush())) {
     std::cerr << "wam-sim: writing the output in " << dir.string() << " failed\n";
     return 1;
   }
@@ -224,6 +284,88 @@ int serve_can(const CliOptions& o, const fs::path& dir) {
   }
   if (rc != 0) std::cerr << "wam-sim: " << why << "\n";
   return rc;
+}
+
+// ---- --membus: the firmware application against the virtual WAM, in this process -------------
+
+int run_membus(const CliOptions& o, const fs::path& dir) {
+  MemoryBus bus{"membus0"};
+  MemoryBus::Endpoint& host = bus.attach("firmware-app");
+  MemoryBus::Endpoint& arm = bus.attach("virtual-wam");
+  WamSide side(arm, "membus0");
+  if (!side.open_dump(o)) return 2;
+  std::ofstream csv, ctrl_csv;
+  if (o.write_log) {
+    csv.open(dir / "log.csv");
+    ctrl_csv.open(dir / "ctrl.csv");
+    if (!csv || !ctrl_csv) {
+      std::cerr << "wam-sim: cannot write the logs in " << dir.string() << "\n";
+      return 2;
+    }
+  }
+  std::string error;
+  std::unique_ptr<VirtualWamServer> srv =
+      VirtualWamServer::create(o.sim, TimeMode::kLockstep, side.sil, o.write_log ? &csv : nullptr, &error);
+  if (!srv) {
+    std::cerr << "wam-sim: " << error << "\n";
+    return 1;
+  }
+  // Lockstep in one thread: whenever the application waits on the bus, the WAM answers.
+  bus.set_idle_hook([&] {
+    srv->step(0.0);
+    side.sil.check(srv->wam().time(), o.silent_after_s);
+  });
+  CtrlOptions co;
+  co.iface = "membus0";
+  co.task = o.sim.task;
+  co.sequence.path_only = o.membus_path_only;
+  co.autostart = true;
+  co.realtime = false;
+  co.use_float = o.sim.use_float;
+  co.rate_hz = o.sim.control_rate_hz;
+  co.quiet = true;
+  BusRecorder rec(host, "membus0");
+  struct sigaction sa{};
+  sa.sa_handler = on_signal;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  const double t0 = monotonic_s();
+  CtrlResult r;
+  run_ctrl(rec, co, o.write_log ? &ctrl_csv : nullptr, &g_stop, &r);
+  for (int i = 0; i < 4 && srv->end() == ServeEnd::kRunning; ++i) srv->step(0.0);  // the last frames
+  if (!r.error.empty()) {
+    std::cerr << "wam-sim: " << r.error << "\n";
+    return 2;
+  }
+  SimMetrics m = srv->metrics();
+  m.wall_time_s = monotonic_s() - t0;
+  const wam::app::BusMasterCounters& k = r.counters;
+  char extra[800];
+  std::snprintf(extra, sizeof extra,
+                "  \"membus\": {\"application\": \"%s\", \"core\": \"%s\", \"sequence\": \"%s\", \"end\": \"%s\", "
+                "\"ticks\": %ld, \"complete_ticks\": %ld, \"held_ticks\": %ld, \"zero_torque_ticks\": %ld, "
+                "\"missed_deadlines\": %ld, \"phase_changes\": %ld, \"path_scored\": %s, \"torque_frames\": %ld},\n",
+                r.started ? "started" : "did not start", o.sim.use_float ? "float" : "double",
+                o.membus_path_only ? "path" : "full", wam::app::app_end_name(r.end), r.app.ticks, k.complete_ticks,
+                k.held_ticks, k.zero_torque_ticks, r.app.missed_deadlines, r.app.phase_changes,
+                srv->path_scored() ? "true" : "false", srv->wam().counters().torque_frames);
+  std::ofstream js(dir / "summary.json");
+  write_summary_json(js, o.sim, m, extra + side.json(o));
+  if (!js || (o.write_log && (!csv.flush() || !ctrl_csv.flush())) || (side.dump.is_open() && !side.dump.flush())) {
+    std::cerr << "wam-sim: writing the output in " << dir.string() << " failed\n";
+    return 1;
+  }
+  if (!o.quiet) {
+    std::printf("wam-sim --membus: the firmware application (%s core, %s sequence): %s; %ld ticks, %ld held; "
+                "joint RMS error %.3g %.3g %.3g %.3g mrad, force RMS error %.3g N (max %.3g N) on the path, %.2f s wall\n",
+                o.sim.use_float ? "float" : "double", o.membus_path_only ? "path" : "full",
+                r.started ? wam::app::app_end_name(r.end) : describe_startup_failure(r.startup).c_str(), r.app.ticks,
+                k.held_ticks, 1e3 * m.joint_rms_error_rad(0), 1e3 * m.joint_rms_error_rad(1), 1e3 * m.joint_rms_error_rad(2),
+                1e3 * m.joint_rms_error_rad(3), m.force_rms_error_n, m.force_max_error_n, m.wall_time_s);
+    std::printf("  wrote %s\n", dir.string().c_str());
+  }
+  const bool done = r.started && r.end == wam::app::AppEnd::kDone && !m.aborted;
+  return done ? 0 : 1;
 }
 
 }  // namespace
@@ -246,6 +388,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (!o.can_iface.empty() || !o.slcan.empty()) return serve_can(o, out);
+  if (o.membus) return run_membus(o, out);
   const bool progress = o.progress == 1 || (o.progress == -1 && isatty(STDERR_FILENO) && !o.quiet);
 
   if (!o.compare) {

@@ -14,6 +14,8 @@
 #include "board/stm32f4/clock.h"
 #include "board/stm32f4/periph.h"
 #include "board/stm32f4/regs.h"
+#include "board/stm32f4/uart.h"
+#include "bxcan_model.h"
 #include "rm0090_table.h"
 #include "can_frames.h"
 
@@ -172,6 +174,8 @@ TEST(Rm0090, BitFields) {
       {"TIM2.CR1", "ARPE", s::tim::CR1_ARPE}, {"TIM2.DIER", "UIE", s::tim::DIER_UIE}, {"TIM2.SR", "UIF", s::tim::SR_UIF},
       {"TIM2.EGR", "UG", s::tim::EGR_UG}, {"USART2.SR", "ORE", s::usart::SR_ORE}, {"USART2.SR", "RXNE", s::usart::SR_RXNE},
       {"USART2.SR", "TC", s::usart::SR_TC}, {"USART2.SR", "TXE", s::usart::SR_TXE}, {"USART2.CR1", "RE", s::usart::CR1_RE},
+      {"USART2.CR1", "RXNEIE", s::usart::CR1_RXNEIE}, {"USART2.CR1", "TCIE", s::usart::CR1_TCIE},
+      {"USART2.CR1", "TXEIE", s::usart::CR1_TXEIE},
       {"USART2.CR1", "TE", s::usart::CR1_TE}, {"USART2.CR1", "M", s::usart::CR1_M}, {"USART2.CR1", "UE", s::usart::CR1_UE},
       {"USART2.CR1", "OVER8", s::usart::CR1_OVER8}, {"USART2.BRR", "DIV_Fraction", s::usart::BRR_FRACTION},
       {"USART2.BRR", "DIV_Mantissa", s::usart::BRR_MANTISSA}, {"SCB.CPACR", "CP10", s::scb::CPACR_CP10},
@@ -248,6 +252,7 @@ TEST(Clock, ProgramsThePllFor168MHz) {
   EXPECT_EQ(r.step, s::ClockStep::kDone) << s::clock_step_name(r.step);
   EXPECT_EQ(r.sysclk_hz, 168000000u);
   EXPECT_EQ(r.pclk1_hz, 42000000u);
+  EXPECT_EQ(r.pclk2_hz, 84000000u);
   EXPECT_EQ(r.apb1_timer_hz, 84000000u);
   EXPECT_EQ(m.flash.ACR, table_value("FLASH.ACR@168MHz_3V3"));  // 5 WS, prefetch, I- and D-cache
   EXPECT_EQ(m.rcc.PLLCFGR, 0x07405408u);                       // M 8, N 336, P 2, HSE, Q 7
@@ -315,61 +320,8 @@ TEST(CanBitTiming, OneMegabitFromThe42And40MHzBuses) {
 
 // ---- bxCAN ---------------------------------------------------------------------------------------
 
-// The controller's responses: INAK follows INRQ (leaving needs the bus), SLAK follows SLEEP,
-// a mailbox with TXRQ is sent (recorded, TME set again) unless the bus is stalled, and FIFO 0
-// shows the oldest of the frames queued for reception (FMP = how many, at most 3).
-struct BxCanModel {
-  s::CanRegs regs{};
-  bool bus = true, tx_stalls = false;
-  std::deque<CanFrame> incoming;
-  std::vector<CanFrame> sent;
-  BxCanModel() {
-    regs.MCR = 0x00010002u;  // reset values (RM0090 §32.9.2)
-    regs.MSR = 0x00000C02u;
-    regs.TSR = 0x1C000000u;
-  }
-  static void poll(void* p) { static_cast<BxCanModel*>(p)->step(); }
-  void step() {
-    namespace b = s::bxcan;
-    std::uint32_t msr = regs.MSR;
-    if (regs.MCR & b::MCR_SLEEP.mask()) msr |= b::MSR_SLAK.mask();
-    else msr &= ~b::MSR_SLAK.mask();
-    if (regs.MCR & b::MCR_INRQ.mask()) msr |= b::MSR_INAK.mask();
-    else if (bus) msr &= ~b::MSR_INAK.mask();
-    regs.MSR = msr;
-    std::uint32_t tsr = regs.TSR;
-    for (int m = 0; m < 3; ++m) {
-      if ((regs.tx[m].TIR & b::TIR_TXRQ.mask()) == 0u) continue;
-      tsr &= ~b::tsr_tme(m);
-      if (tx_stalls) continue;
-      CanFrame f;
-      s::CanRxFifo as_rx{regs.tx[m].TIR, regs.tx[m].TDTR, regs.tx[m].TDLR, regs.tx[m].TDHR};
-      f = s::read_fifo(as_rx);
-      sent.push_back(f);
-      regs.tx[m].TIR = regs.tx[m].TIR & ~b::TIR_TXRQ.mask();
-      tsr |= b::tsr_tme(m) | b::tsr_rqcp(m) | b::tsr_txok(m);
-    }
-    int code = 0;  // the lowest empty mailbox
-    while (code < 3 && (tsr & b::tsr_tme(code)) == 0u) ++code;
-    regs.TSR = (tsr & ~b::TSR_CODE.mask()) | b::TSR_CODE.value(static_cast<std::uint32_t>(code % 3));
-    std::uint32_t rf = regs.RF0R;
-    if (rf & b::RFR_RFOM.mask()) {
-      if (!incoming.empty()) incoming.pop_front();
-      rf &= ~b::RFR_RFOM.mask();
-    }
-    const std::size_t n = incoming.size() < 3 ? incoming.size() : 3;
-    regs.RF0R = (rf & ~b::RFR_FMP.mask()) | b::RFR_FMP.value(static_cast<std::uint32_t>(n));
-    if (n > 0) {
-      s::CanTxMailbox mb{};
-      s::write_mailbox(mb, incoming.front());
-      regs.rx[0].RIR = mb.TIR & ~b::TIR_TXRQ.mask();
-      regs.rx[0].RDTR = mb.TDTR;
-      regs.rx[0].RDLR = mb.TDLR;
-      regs.rx[0].RDHR = mb.TDHR;
-    }
-  }
-  s::PollHook hook() { return s::PollHook{&BxCanModel::poll, this}; }
-};
+// The controller's responses: bxcan_model.h (shared with the transport contract's bxCAN rig).
+using wam::test::BxCanModel;
 
 // A clock that advances 10 µs per reading.
 std::uint32_t g_fake_us = 0;
@@ -583,42 +535,138 @@ TEST(Periph, TickTimerAt500HzAnd1kHz) {
   EXPECT_TRUE(s::tick_timer_setup(s::k160MHz.apb1_timer_hz(), 1000u).valid);
 }
 
-TEST(Periph, UartLogWritesAndDropsWhenTheUartIsStuck) {
+// ---- UART (uart.h): interrupt-driven rings -----------------------------------------------------
+// The registers are RAM here: a DR write is "sent" (the test records it as the interrupt makes
+// it), TXE is whatever the test sets. burst 1: one byte per interrupt, as on silicon.
+struct UartRig {
   s::UsartRegs u{};
-  s::UartLog log(u, 50);
-  log.init(42000000u, 115200u);
-  EXPECT_EQ(u.BRR, 0x16Du);
-  EXPECT_EQ(u.CR1, s::usart::CR1_UE.mask() | s::usart::CR1_TE.mask());
-  u.SR = s::usart::SR_TXE.mask();  // always ready
-  log.write("ok");
-  EXPECT_EQ(u.DR, static_cast<std::uint32_t>('k'));
-  EXPECT_EQ(log.dropped(), 0u);
-  u.SR = 0u;  // never ready: bounded, counted
-  log.write("abc");
-  EXPECT_EQ(log.dropped(), 3u);
+  s::Uart<16, 8> uart{u, 1};
+  std::string sent;
+  // One interrupt with the transmitter ready: the byte it wrote to DR, if any.
+  void irq() {
+    u.SR = u.SR | s::usart::SR_TXE.mask();
+    u.DR = 0xFFFFu;
+    uart.on_irq();
+    if (u.DR != 0xFFFFu) sent += static_cast<char>(u.DR);
+    u.SR = 0u;  // the byte is shifting out: TXE clear until the next interrupt
+  }
+  bool txeie() const { return (u.CR1 & s::usart::CR1_TXEIE.mask()) != 0u; }
+};
+
+TEST(Uart, InitProgramsBaudAndEnablesTheReceiverInterrupt) {
+  UartRig r;
+  r.uart.init(42000000u, 115200u, true);
+  EXPECT_EQ(r.u.BRR, 0x16Du);
+  EXPECT_EQ(r.u.CR1, s::usart::CR1_UE.mask() | s::usart::CR1_TE.mask() | s::usart::CR1_RE.mask() |
+                         s::usart::CR1_RXNEIE.mask());
+  s::Uart<16, 8> tx_only(r.u);
+  tx_only.init(84000000u, 115200u, false);
+  EXPECT_EQ(r.u.BRR, 0x2D9u);  // 84e6 / 115200 = 729.2
+  EXPECT_EQ(r.u.CR1, s::usart::CR1_UE.mask() | s::usart::CR1_TE.mask());
 }
 
-TEST(Periph, UartReadsTheConsoleAndCountsOverruns) {
-  s::UsartRegs u{};
-  s::UartLog log(u, 50);
-  log.init(42000000u, 115200u);
-  log.enable_rx();
-  EXPECT_EQ(u.CR1, s::usart::CR1_UE.mask() | s::usart::CR1_TE.mask() | s::usart::CR1_RE.mask());
+TEST(Uart, WritesGoThroughTheRingAndTheInterruptDrainsIt) {
+  UartRig r;
+  r.uart.init(42000000u, 115200u, false);
+  EXPECT_FALSE(r.txeie());
+  EXPECT_TRUE(r.uart.write("abc"));
+  EXPECT_TRUE(r.txeie());       // the interrupt is asked for
+  EXPECT_EQ(r.u.DR, 0u);        // and nothing was written by the caller itself
+  EXPECT_EQ(r.uart.tx_pending(), 3u);
+  for (int i = 0; i < 3; ++i) r.irq();
+  EXPECT_EQ(r.sent, "abc");
+  EXPECT_FALSE(r.txeie());      // empty: the interrupt turned itself off
+  r.irq();                      // a stray interrupt sends nothing
+  EXPECT_EQ(r.sent, "abc");
+  // TXE clear (the shift register busy): the interrupt waits for the next one.
+  EXPECT_TRUE(r.uart.write("d"));
+  r.u.SR = 0u;
+  r.u.DR = 0xFFFFu;
+  r.uart.on_irq();
+  EXPECT_EQ(r.u.DR, 0xFFFFu);
+  r.irq();
+  EXPECT_EQ(r.sent, "abcd");
+}
+
+TEST(Uart, AnIdleTransmitterTakesBytesAtOnceAndAnInstantOneTakesThemAll) {
+  UartRig r;
+  r.uart.init(42000000u, 115200u, false);
+  // QEMU's model: TXE always set (the write is synchronous) and, in 7.2, no TXE interrupt.
+  r.u.SR = s::usart::SR_TXE.mask();
+  EXPECT_TRUE(r.uart.write("ab"));
+  EXPECT_EQ(r.u.DR, static_cast<std::uint32_t>('b'));
+  EXPECT_EQ(r.uart.tx_pending(), 0u);
+  EXPECT_FALSE(r.txeie());  // nothing left for an interrupt that may never come
+}
+
+TEST(Uart, AFullRingDropsWholeWritesAndCountsThem) {
+  UartRig r;
+  r.uart.init(42000000u, 115200u, false);
+  EXPECT_TRUE(r.uart.write("0123456789"));  // 10 of 16
+  EXPECT_FALSE(r.uart.write("abcdefg"));    // 7 more do not fit: dropped whole, nothing cut
+  EXPECT_EQ(r.uart.counters().tx_dropped_writes, 1u);
+  EXPECT_EQ(r.uart.counters().tx_dropped_bytes, 7u);
+  EXPECT_TRUE(r.uart.write("abcdef"));      // 6 do: exactly full
+  EXPECT_EQ(r.uart.tx_free(), 0u);
+  EXPECT_FALSE(r.uart.write_all("x", 1));   // all-or-nothing: not counted as a log drop
+  EXPECT_EQ(r.uart.counters().tx_dropped_writes, 1u);
+  for (int i = 0; i < 16; ++i) r.irq();
+  EXPECT_EQ(r.sent, "0123456789abcdef");
+  // Around the index wrap of the ring, many times over.
+  std::string want;
+  for (int k = 0; k < 40; ++k) {
+    const char chunk[] = {static_cast<char>('A' + k % 26), static_cast<char>('a' + k % 26), 0};
+    ASSERT_TRUE(r.uart.write(chunk));
+    want += chunk;
+    r.irq();
+    r.irq();
+  }
+  EXPECT_EQ(r.sent, "0123456789abcdef" + want);
+}
+
+TEST(Uart, ReceivedBytesQueueInTheRingAndOverrunsAreCounted) {
+  UartRig r;
+  r.uart.init(42000000u, 115200u, true);
   char ch = 0;
-  EXPECT_FALSE(log.read(ch));  // nothing received
-  u.SR = s::usart::SR_RXNE.mask();
-  u.DR = 's';
-  ASSERT_TRUE(log.read(ch));
+  EXPECT_FALSE(r.uart.read(ch));
+  auto arrive = [&](char c, bool ore = false) {
+    r.u.SR = s::usart::SR_RXNE.mask() | (ore ? s::usart::SR_ORE.mask() : 0u);
+    r.u.DR = static_cast<std::uint8_t>(c);
+    r.uart.on_irq();
+  };
+  arrive('s');
+  arrive('t', true);  // a byte was lost in the UART before this one
+  ASSERT_TRUE(r.uart.read(ch));
   EXPECT_EQ(ch, 's');
-  EXPECT_EQ(log.overruns(), 0u);
-  u.SR = s::usart::SR_RXNE.mask() | s::usart::SR_ORE.mask();  // a byte lost before this one
-  u.DR = 't';
-  ASSERT_TRUE(log.read(ch));
+  ASSERT_TRUE(r.uart.read(ch));
   EXPECT_EQ(ch, 't');
-  EXPECT_EQ(log.overruns(), 1u);
-  u.SR = s::usart::SR_ORE.mask();  // an overrun alone: cleared by the read, nothing handed up
-  EXPECT_FALSE(log.read(ch));
-  EXPECT_EQ(log.overruns(), 2u);
+  EXPECT_FALSE(r.uart.read(ch));
+  EXPECT_EQ(r.uart.counters().rx_overruns, 1u);
+  r.u.SR = s::usart::SR_ORE.mask();  // an overrun alone: counted, nothing queued
+  r.uart.on_irq();
+  EXPECT_EQ(r.uart.counters().rx_overruns, 2u);
+  EXPECT_FALSE(r.uart.read(ch));
+  for (int i = 0; i < 10; ++i) arrive(static_cast<char>('0' + i));  // 8 fit, 2 dropped
+  EXPECT_EQ(r.uart.counters().rx_dropped, 2u);
+  std::string got;
+  while (r.uart.read(ch)) got += ch;
+  EXPECT_EQ(got, "01234567");
+}
+
+TEST(Uart, DrainPolledSendsWithInterruptsOffAndGivesUpOnAStuckUart) {
+  UartRig r;
+  r.uart.init(42000000u, 115200u, false);
+  ASSERT_TRUE(r.uart.write("xy"));
+  r.u.SR = s::usart::SR_TXE.mask();
+  r.uart.drain_polled(10);
+  EXPECT_EQ(r.u.DR, static_cast<std::uint32_t>('y'));
+  EXPECT_EQ(r.uart.tx_pending(), 0u);
+  EXPECT_FALSE(r.txeie());
+  r.u.SR = 0u;  // never ready: bounded, counted, the ring emptied
+  ASSERT_TRUE(r.uart.write("abc"));
+  r.uart.drain_polled(10);
+  EXPECT_EQ(r.uart.counters().polled_drops, 3u);
+  EXPECT_EQ(r.uart.tx_pending(), 0u);
 }
 
 }  // namespace

@@ -198,6 +198,15 @@ TEST(Cli, RejectsBadFlagsAndValues) {
       {{"--slcan", "unix:/x", "--compare"}, "--compare"},
       {{"--slcan", "unix:/x", "--can", "vcan0"}, "exclude each other"},
       {{"--slcan", ""}, "--slcan"},
+      {{"--membus", "--can", "vcan0"}, "exclude each other"},
+      {{"--membus", "--compare"}, "--compare"},
+      {{"--sequence", "path"}, "needs --membus"},
+      {{"--can", "vcan0", "--sequence", "path"}, "needs --membus"},
+      {{"--membus", "--sequence", "half"}, "--sequence"},
+      {{"--candump", "bus.log"}, "needs --can, --slcan or --membus"},
+      {{"--silent-after", "1"}, "needs --can, --slcan or --membus"},
+      {{"--membus", "--silent-after", "-1"}, "--silent-after"},
+      {{"--membus", "--candump", ""}, "--candump"},
   };
   for (const Bad& b : cases) {
     CliOptions o;
@@ -205,6 +214,22 @@ TEST(Cli, RejectsBadFlagsAndValues) {
     EXPECT_FALSE(parse(b.args, &o, &e)) << b.args[0];
     EXPECT_NE(e.find(b.must_mention), std::string::npos) << "'" << e << "' should mention " << b.must_mention;
   }
+}
+
+TEST(Cli, MembusCandumpAndSilenceLand) {
+  CliOptions o;
+  std::string e;
+  ASSERT_TRUE(parse({"--membus", "--float", "--sequence", "path", "--candump", "b.log", "--silent-after", "0.5"}, &o, &e)) << e;
+  EXPECT_TRUE(o.membus);
+  EXPECT_TRUE(o.sim.use_float);
+  EXPECT_TRUE(o.membus_path_only);
+  EXPECT_EQ(o.candump_path, "b.log");
+  EXPECT_DOUBLE_EQ(o.silent_after_s, 0.5);
+  CliOptions d;
+  ASSERT_TRUE(parse({"--slcan", "listen:/tmp/s", "--candump", "x.log"}, &d, &e)) << e;
+  EXPECT_FALSE(d.membus);
+  EXPECT_LT(d.silent_after_s, 0.0);  // never silent unless asked
+  EXPECT_FALSE(d.membus_path_only);
 }
 
 }  // namespace

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "wam/sim/bus_recorder.h"
+#include "wam/sim/replay.h"
 #include "wam/sim/can_server.h"
 #include "wam/sim/ctrl_app.h"
 #include "wam/sim/memory_bus.h"
@@ -302,6 +303,82 @@ TEST(ContactAppPorts, ConsoleCommandsStatusUnknownAndIdleMidTask) {
     EXPECT_NE(console.log.find(line), std::string::npos) << line << "\n" << console.log;
 }
 
+// A work counter that advances by one at every read: each part of the profile then counts the
+// reads inside it, and a part that is not timed stays 0.
+struct CountingClock final : app::Clock {
+  std::uint32_t n = 0;
+  std::uint32_t now_us() override { return 0; }
+  std::uint32_t cycles() override { return n += 1u; }
+  bool has_cycles() const override { return true; }
+  std::uint32_t cycle_mask() const override { return 0xFFu; }  // wraps often: spans must be masked
+  const char* cycle_unit() const override { return "reads"; }
+  float units_per_cycle() const override { return 2.0f; }
+};
+
+TEST(ContactAppPorts, TheProfileTimesEveryPartOfTheTicksThatRan) {
+  Loop l;
+  ScriptedTicks ticks;
+  CountingClock clock;
+  ScriptedConsole console;
+  console.script = {{1, app::Command::kStart}};
+  app::AppConfig ac;
+  ac.sequence.path_only = true;
+  ac.task.duration_s = 0.2;
+  app::ContactApp<float> a(l.host, ticks, clock, console, ac);
+  ASSERT_EQ(a.run(nullptr), app::AppEnd::kDone) << console.log;
+  const app::ProfileStats& f = a.profile_force_law();
+  EXPECT_EQ(f.n(), a.counters().ticks);  // the path: every tick runs the force law
+  EXPECT_EQ(a.profile_all().n(), f.n());
+  // Each part is one span (two reads: 1 count), decode one per reply frame (6: 4 positions, 2 F/T).
+  for (app::TickPart p : {app::TickPart::kReference, app::TickPart::kEstimate, app::TickPart::kWrench, app::TickPart::kCore,
+                          app::TickPart::kEncode, app::TickPart::kSequence}) {
+    EXPECT_EQ(f.mean(p), 1u) << app::tick_part_name(p);
+    EXPECT_EQ(f.max(p), 1u) << app::tick_part_name(p);
+  }
+  EXPECT_EQ(f.mean(app::TickPart::kDecode), 6u);
+  EXPECT_EQ(f.total_mean(), 12u);
+  EXPECT_EQ(f.total_max(), 12u);
+  // The report: a line per part, in the clock's unit (2 per count here).
+  EXPECT_NE(console.log.find("wam-app: profile force-law: 201 ticks, in reads"), std::string::npos) << console.log;
+  EXPECT_NE(console.log.find("wam-app: profile force-law decode mean 12 max 12"), std::string::npos) << console.log;
+  EXPECT_NE(console.log.find("wam-app: profile force-law total mean 24 max 24"), std::string::npos) << console.log;
+  // Without a work counter (NoClock) nothing is timed and nothing reported.
+  Loop l2;
+  ScriptedTicks t2;
+  NoClock c2;
+  ScriptedConsole k2;
+  k2.script = {{1, app::Command::kStart}};
+  app::ContactApp<float> b(l2.host, t2, c2, k2, ac);
+  ASSERT_EQ(b.run(nullptr), app::AppEnd::kDone);
+  EXPECT_EQ(b.profile_force_law().n(), 0);
+  EXPECT_EQ(k2.log.find("wam-app: profile"), std::string::npos);
+}
+
+TEST(ContactAppPorts, ThePreparedContactIsThePlaneContact) {
+  HybridController<float> a(make_wam4_model<float>()), b(make_wam4_model<float>());
+  const Vec3<float> n(0.0f, 0.0f, 1.0f), p(0.1f, 0.2f, 0.3f);
+  ASSERT_EQ(a.set_plane_contact(n, p), Status::kOk);
+  const auto prepared = HybridController<float>::prepare_plane_contact(n, p);
+  ASSERT_EQ(b.set_contact(prepared), Status::kOk);
+  EXPECT_TRUE(b.has_contact());
+  EXPECT_EQ(a.plane().frames.N, b.plane().frames.N);
+  TickInput<float> in;
+  in.q << 0.1f, 0.9f, -0.2f, 1.6f;
+  in.dq.setZero();
+  in.qd = in.q;
+  in.dqd.setZero();
+  in.ddqd.setZero();
+  in.wrench_measured.setZero();
+  in.wrench_desired.setZero();
+  in.wrench_desired(2) = -10.0f;
+  EXPECT_EQ(a.tick(in).tau, b.tick(in).tau);
+  // A plane that cannot be set up stays refused when switched on later.
+  const auto bad = HybridController<float>::prepare_plane_contact(Vec3<float>::Zero(), p);
+  EXPECT_NE(bad.status, Status::kOk);
+  EXPECT_NE(b.set_contact(bad), Status::kOk);
+  EXPECT_TRUE(is_fault(b.tick(in).status));
+}
+
 TEST(ContactAppPorts, ParseCommandAndLineReader) {
   using app::Command;
   EXPECT_EQ(app::parse_command("start"), Command::kStart);
@@ -569,7 +646,7 @@ TEST(CtrlCli, DefaultsAndEveryOption) {
   CtrlOptions o;
   std::string e;
   EXPECT_FALSE(parse_ctrl_cli({}, &o, &e));
-  EXPECT_NE(e.find("--can IFACE or --slcan SPEC is required"), std::string::npos) << e;
+  EXPECT_NE(e.find("--can IFACE, --slcan SPEC or --replay FILE is required"), std::string::npos) << e;
   CtrlOptions sl;
   ASSERT_TRUE(parse_ctrl_cli({"--slcan", "unix:/tmp/wam.sock"}, &sl, &e)) << e;
   EXPECT_EQ(sl.slcan, "unix:/tmp/wam.sock");
@@ -624,6 +701,8 @@ TEST(CtrlCli, RejectsBadFlagsAndValues) {
       {"--can", "vcan0", "--max-missed", "1"}, {"--can", "vcan0", "--task", "short"},
       {"--can", "vcan0", "--out", ""},     {"--can", "vcan0", "--candump", ""},
       {"--can", "vcan0", "--sequence", "half"}, {"--can", "vcan0", "--max-late", "1"}, {"--slcan", ""},
+      {"--replay", ""}, {"--replay", "bus.log", "--can", "vcan0"}, {"--replay", "bus.log", "--time", "realtime"},
+      {},
   };
   for (const auto& c : cases) {
     CtrlOptions o;
@@ -631,6 +710,113 @@ TEST(CtrlCli, RejectsBadFlagsAndValues) {
     EXPECT_FALSE(parse_ctrl_cli(c, &o, &e)) << c.back();
     EXPECT_FALSE(e.empty());
   }
+}
+
+TEST(CtrlCli, ReplayIsABusOfItsOwnInLockstep) {
+  CtrlOptions o;
+  std::string e;
+  ASSERT_TRUE(parse_ctrl_cli({"--replay", "run/bus.log", "--float"}, &o, &e)) << e;
+  EXPECT_EQ(o.replay, "run/bus.log");
+  EXPECT_EQ(o.iface, "replay");
+  EXPECT_FALSE(o.realtime);  // the log sets the pace
+  CtrlOptions l;
+  ASSERT_TRUE(parse_ctrl_cli({"--replay", "x.log", "--time", "lockstep"}, &l, &e)) << e;
+}
+
+// wam-ctrl --replay: the application re-run on a recorded bus sends what it sent then, and
+// with the same build and inputs commands the very same torques.
+TEST(Replay, TheSameBuildOnARecordedRunCommandsTheSameTorques) {
+  Loop l;
+  CtrlOptions o = Loop::lockstep(0.2);
+  o.use_float = true;
+  CtrlResult r;
+  run_ctrl(l.rec, o, nullptr, nullptr, &r);
+  ASSERT_EQ(r.end, app::AppEnd::kDone);
+  std::vector<can::CanFrame> log;
+  std::istringstream in(l.dump.str());
+  for (std::string line; std::getline(in, line);) {
+    can::CanFrame f;
+    ASSERT_TRUE(parse_candump_line(line, &f)) << line;
+    log.push_back(f);
+  }
+  ReplayTransport rp(log);
+  BusRecorder rec(rp, "replay");
+  std::ostringstream dump;
+  rec.log_to(&dump);
+  CtrlResult r2;
+  run_ctrl(rec, o, nullptr, nullptr, &r2);
+  EXPECT_EQ(r2.end, app::AppEnd::kDone);
+  EXPECT_FALSE(rp.diverged());
+  EXPECT_EQ(rp.remaining(), 0u);
+  EXPECT_EQ(r2.counters.complete_ticks, r.counters.complete_ticks);
+  // The torque frames, byte for byte (the time stamps differ).
+  auto torques = [](const std::string& d) {
+    std::vector<std::string> t;
+    std::istringstream s(d);
+    for (std::string line; std::getline(s, line);)
+      if (line.find(" 401#") != std::string::npos) t.push_back(line.substr(line.find(" 401#")));
+    return t;
+  };
+  const auto a = torques(l.dump.str()), b = torques(dump.str());
+  EXPECT_EQ(a.size(), static_cast<std::size_t>(r.counters.complete_ticks) + 1);  // and the zero torque at the end
+  EXPECT_EQ(a, b);
+}
+
+TEST(Replay, ADifferentMasterDivergesAndThenHearsNothing) {
+  std::vector<can::CanFrame> log;
+  auto add = [&](std::uint32_t id, std::uint8_t dlc) {
+    can::CanFrame f;
+    f.id = id;
+    f.dlc = dlc;
+    log.push_back(f);
+  };
+  add(0x005, 1);  // master: GET STAT to node 5 (sender 0)
+  add(0x0A6, 6);  // node 5's reply (sender 5, group 6)
+  add(0x005, 1);
+  add(0x0A6, 6);
+  ReplayTransport rp(log);
+  can::CanFrame f;
+  EXPECT_EQ(rp.receive(f, 1000), can::CanStatus::kTimeout);  // nothing due before the master speaks
+  can::CanFrame ask;
+  ask.id = 0x005;
+  ask.dlc = 1;
+  EXPECT_EQ(rp.send(ask), can::CanStatus::kOk);
+  ASSERT_EQ(rp.receive(f, 0), can::CanStatus::kOk);
+  EXPECT_EQ(f.id, 0x0A6u);
+  can::CanFrame other;
+  other.id = 0x006;
+  other.dlc = 1;
+  EXPECT_EQ(rp.send(other), can::CanStatus::kOk);  // not what the log's master sent next
+  EXPECT_TRUE(rp.diverged());
+  EXPECT_EQ(rp.diverged_at(), 2u);
+  EXPECT_EQ(rp.diverged_expected_id(), 0x005u);
+  EXPECT_EQ(rp.diverged_got_id(), 0x006u);
+  EXPECT_EQ(rp.send(ask), can::CanStatus::kOk);
+  EXPECT_EQ(rp.receive(f, 0), can::CanStatus::kTimeout);  // silence from then on
+  can::CanFrame bad;
+  bad.dlc = 9;
+  EXPECT_EQ(rp.send(bad), can::CanStatus::kInvalidFrame);
+}
+
+TEST(Replay, CandumpLinesParseOrAreRefused) {
+  can::CanFrame f;
+  ASSERT_TRUE(parse_candump_line("(1700000000.000001) vcan0 401#AA00000000000000", &f));
+  EXPECT_EQ(f.id, 0x401u);
+  EXPECT_EQ(f.dlc, 8);
+  EXPECT_EQ(f.data[0], 0xAA);
+  ASSERT_TRUE(parse_candump_line("(1.0) can0 12345678#01", &f));
+  EXPECT_TRUE(f.extended);
+  EXPECT_EQ(f.id, 0x12345678u);
+  ASSERT_TRUE(parse_candump_line("(1.0) can0 123#R", &f));
+  EXPECT_TRUE(f.rtr);
+  ASSERT_TRUE(parse_candump_line("(1.0) can0 404#", &f));
+  EXPECT_EQ(f.dlc, 0);
+  for (const char* bad : {"", "garbage", "(1.0) can0", "(1.0) can0 40#00", "(1.0) can0 4G4#00", "(1.0) can0 404#0",
+                          "(1.0) can0 404#001122334455667788", "(1.0) can0 404#00 trailing", "(1.0) can0 FFF#00"})
+    EXPECT_FALSE(parse_candump_line(bad, &f)) << bad;
+  std::string e;
+  EXPECT_EQ(ReplayTransport::open("/nonexistent/bus.log", &e), nullptr);
+  EXPECT_NE(e.find("cannot read"), std::string::npos) << e;
 }
 
 }  // namespace

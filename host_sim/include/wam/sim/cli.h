@@ -22,6 +22,13 @@ struct CliOptions {
   // unix:PATH, or listen:PATH (wait for the bus master — or the processor-in-the-loop image's
   // QEMU — to connect; --wait bounds it).
   std::string slcan;
+  // --membus: serve it on the in-memory bus to the firmware application (contact_app.h, the
+  // board's and wam-ctrl's) in this very process, in lockstep: the host reference of the
+  // processor-in-the-loop run (scripts/pil), with no CAN interface at all.
+  bool membus = false;
+  bool membus_path_only = false;  // --sequence path (--membus): the paper's experiment alone
+  std::string candump_path;       // --candump FILE: every frame the virtual WAM heard and sent
+  double silent_after_s = -1.0;   // --silent-after S: the WAM stops answering after S s of its time
   bool can_realtime = false;   // --time realtime (wall clock) or lockstep (default)
   double can_wait_s = 10.0;    // --wait: give up when no bus master has spoken within this
   std::string out_dir = "out/wam-sim";

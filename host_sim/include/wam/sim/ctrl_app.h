@@ -24,6 +24,7 @@ namespace wam::sim {
 struct CtrlOptions {
   std::string iface;              // --can IFACE, or the --slcan SPEC's name (one of the two is required)
   std::string slcan;              // --slcan SPEC: a serial CAN adapter, pty or UNIX socket (slcan_port.h)
+  std::string replay;             // --replay FILE: a recorded bus played back (replay.h); lockstep
   app::ContactTaskSpec task = app::ContactTaskSpec::paper_default();
   app::SequenceConfig sequence;   // --sequence full (default) | path
   bool autostart = false;         // --autostart; otherwise 'start' on stdin

@@ -1,0 +1,74 @@
+// What both STM32F405 images (wam_fw: bxCAN, TIM2; wam_pil: SLCAN on USART1, lockstep) put
+// around the firmware application (wam/app/contact_app.h): the bring-up every board needs, the
+// console, the clocks, and the safe state. An image's *_main.cpp supplies only its bus and its
+// pacing, then hands everything to run_app().
+//
+//   bring_up(): SysTick free-running (the microsecond clock), the clock tree (168 MHz from the
+//     8 MHz crystal, or the 16 MHz HSI when the crystal does not start: said on the console),
+//     GPIOA/B clocks, the console on USART2 (PA2 TX, PA3 RX, 115200 8N1, both directions
+//     interrupt-driven: uart.h) and the DWT cycle counter.
+//   The console: every line starts with "wam-fw: " (the shell) or "wam-app: " (the application).
+//     Lines that do not fit the 1 KiB TX ring are dropped and counted, never waited for.
+//   safe_state(): the reason on the console, then the CPU sleeps between interrupts; no torque
+//     frame is sent after it (the application has sent zero torque and IDLE if it had started).
+#pragma once
+
+#include <cstdint>
+
+#include "clock.h"
+#include "uart.h"
+#include "wam/app/contact_app.h"
+
+namespace wam::board::stm32f4::shell {
+
+using ConsoleUart = Uart<1024, 64>;
+ConsoleUart& console_uart();
+
+// The console's text, a piece at a time (a write the ring cannot take is dropped, counted).
+void say(const char* a, const char* b = "", const char* c = "", const char* d = "");
+// Decimal text of v in one of four rotating buffers: up to four dec() in one say().
+const char* dec(std::uint32_t v);
+
+struct BringUp {
+  ClockReport clock;
+  bool dwt = false;  // the DWT cycle counter counts (not in QEMU)
+};
+// See the header. `banner` names the image on its first console line.
+BringUp bring_up(const char* banner);
+
+// Microseconds from SysTick (24 bits, free-running on the core clock, accumulated at every
+// call: wraps every 100 ms at 168 MHz, and the application reads it far more often).
+std::uint32_t now_us();
+// The core clock SysTick counts, as the clock tree set it (an emulator may differ: pil_main.cpp).
+void set_systick_hz(std::uint32_t hz);
+
+// The application's console port: the UART's rings, a few command bytes per poll.
+class UartConsole final : public app::Console {
+ public:
+  void write(const char* text) override;
+  app::Command poll() override;
+
+ private:
+  app::LineReader lines_;
+};
+
+// The application's clock: microseconds from SysTick; work counts from the DWT cycle counter
+// where it counts.
+class BoardClock final : public app::Clock {
+ public:
+  explicit BoardClock(bool dwt) : dwt_(dwt) {}
+  std::uint32_t now_us() override;
+  std::uint32_t cycles() override;
+  bool has_cycles() const override { return dwt_; }
+
+ private:
+  bool dwt_;
+};
+
+[[noreturn]] void safe_state(const char* what, const char* why);
+
+// Runs the application to its end on the image's ports and reports the counters of the shell
+// (console drops); returns how it ended.
+app::AppEnd run_app(can::CanTransport& bus, app::TickSource& ticks, app::Clock& clock, const app::AppConfig& cfg);
+
+}  // namespace wam::board::stm32f4::shell

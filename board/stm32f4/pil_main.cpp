@@ -1,0 +1,101 @@
+// The processor-in-the-loop image (wam_pil): wam_fw's application and shell (app_shell.h) on
+// the STM32F405 in QEMU's netduinoplus2, with two differences, both chosen here and nowhere
+// else: the bus is CAN frames in the SLCAN framing (wam/can/slcan_stream.h) on USART1 (PA9 TX,
+// PA10 RX), which QEMU connects to a host socket where wam-sim --slcan serves the virtual WAM;
+// and the pacing is lockstep: each tick starts when the last one is done (wam-sim advances its
+// plant one period per torque frame), so a run does not depend on how fast the host is, and
+// the same seed gives the same run. scripts/pil runs it.
+//
+// Time: QEMU models no RCC, so the clock tree stays on the HSI by its registers, but QEMU
+// clocks SysTick at 168 MHz whatever they say: the microsecond clock counts at 168 MHz here.
+// Under -icount shift=0 (scripts/pil) virtual time advances 1 ns per instruction, so a reply
+// timeout is a number of instructions spent waiting (kReplyTimeoutUs: 100 ms, 1e8 instructions,
+// a few wall seconds of the emulator: a loaded host is never mistaken for a broken link), and
+// the work counter (SysTick counts, 1e9 / 168e6 instructions each) counts instructions: every
+// tick's parts (tick_profile.h) are reported at the end, in instructions.
+// The end: the task done (or stopped), zero torque and IDLE sent, the counters on the console,
+// then a semihosting exit with status 0 (the task ran to the end) or 1, which ends QEMU.
+#include <cstdint>
+
+#include "../common/image.h"
+#include "../common/semihost.h"
+#include "app_shell.h"
+#include "periph.h"
+#include "regs.h"
+#include "wam/can/slcan_stream.h"
+
+namespace s = wam::board::stm32f4;
+namespace shell = wam::board::stm32f4::shell;
+
+namespace {
+
+constexpr std::uint32_t kRateHz = 1000;
+constexpr std::uint32_t kQemuSysTickHz = 168000000u;
+constexpr std::uint32_t kReplyTimeoutUs = 100000;
+// The line to wam-sim: QEMU passes bytes as fast as both ends take them; the baud rate only
+// matters on a real serial line (a tick is about 140 characters: 1.4 Mbit/s at 1 kHz).
+constexpr std::uint32_t kLinkBaud = 115200;
+
+using LinkUart = s::Uart<512, 1024>;  // a tick sends ~40 bytes and receives ~110
+LinkUart g_link(s::at<s::UsartRegs>(s::kUsart1Base));
+
+class LinkStream final : public wam::can::ByteStream {
+ public:
+  bool write_all(const char* d, std::size_t n) override { return g_link.write_all(d, n); }
+  bool read(char& ch) override { return g_link.read(ch); }
+  std::uint32_t now_us() override { return shell::now_us(); }
+};
+
+// Lockstep: the next tick is due now.
+class Lockstep final : public wam::app::TickSource {
+ public:
+  std::uint32_t wait_next() override { return 1u; }
+};
+
+// Microseconds as the shell counts them; work in SysTick counts (up-counting, 24 bits), which
+// under -icount shift=0 are 1e9 / 168e6 instructions each.
+class IcountClock final : public wam::app::Clock {
+ public:
+  std::uint32_t now_us() override { return shell::now_us(); }
+  std::uint32_t cycles() override { return ~s::at<s::SysTickRegs>(s::kSysTickBase).CVR & 0x00FFFFFFu; }
+  bool has_cycles() const override { return true; }
+  std::uint32_t cycle_mask() const override { return 0x00FFFFFFu; }
+  const char* cycle_unit() const override { return "instructions (QEMU -icount shift=0)"; }
+  float units_per_cycle() const override { return 1e9f / static_cast<float>(kQemuSysTickHz); }
+};
+
+}  // namespace
+
+extern "C" void USART1_IRQHandler() { g_link.on_irq(); }
+
+int wam::board::image_main() {
+  const shell::BringUp b = shell::bring_up(
+      "the WAM-4 hybrid motion/force controller on an STM32F405, processor in the loop (SLCAN on USART1, lockstep)");
+  shell::set_systick_hz(kQemuSysTickHz);
+  auto& rcc = s::at<s::RccRegs>(s::kRccBase);
+  rcc.APB2ENR = rcc.APB2ENR | s::rcc::APB2ENR_USART1EN.mask();
+  s::alternate_function(s::at<s::GpioRegs>(s::kGpioABase), 9, s::gpio::kAfUsart);   // USART1_TX
+  s::alternate_function(s::at<s::GpioRegs>(s::kGpioABase), 10, s::gpio::kAfUsart);  // USART1_RX
+  g_link.init(b.clock.pclk2_hz, kLinkBaud, true);  // USART1 is on APB2
+  s::nvic_enable(s::at<s::NvicRegs>(s::kNvicBase), s::irq::kUsart1, 1);
+  shell::say("wam-fw: bus: SLCAN on USART1, lockstep; reply timeout ", shell::dec(kReplyTimeoutUs / 1000u), " ms\n");
+  static LinkStream stream;
+  static wam::can::SlcanStream bus(stream);
+  static Lockstep ticks;
+  static IcountClock clock;
+  wam::app::AppConfig ac;
+  ac.rate_hz = kRateHz;
+  ac.idle_when_done = true;  // the run ends with the task: zero torque, IDLE, exit
+  ac.master.reply_timeout_us = kReplyTimeoutUs;
+  const wam::app::AppEnd end = shell::run_app(bus, ticks, clock, ac);
+  const wam::can::SlcanStreamCounters& k = bus.counters();
+  shell::say("wam-fw: link: ", shell::dec(static_cast<std::uint32_t>(k.frames_sent)), " frames sent, ");
+  shell::say(shell::dec(static_cast<std::uint32_t>(k.frames_received)), " received, ",
+             shell::dec(static_cast<std::uint32_t>(k.malformed)), " malformed lines, ");
+  shell::say(shell::dec(static_cast<std::uint32_t>(k.queue_full)), " queue full, ",
+             shell::dec(g_link.counters().rx_dropped + g_link.counters().rx_overruns), " bytes lost\n");
+  shell::say("wam-fw: the application ended: ", wam::app::app_end_name(end), "\n");
+  g_link.drain_polled();
+  shell::console_uart().drain_polled();
+  return end == wam::app::AppEnd::kDone ? 0 : 1;
+}
