@@ -13,6 +13,7 @@ constexpr std::uint32_t kBaud = 115200;
 ConsoleUart g_console(at<UsartRegs>(kUsart2Base));
 
 std::uint32_t g_systick_hz = 16000000u;
+volatile std::uint32_t g_irq_counts = 0;
 std::uint32_t g_last_systick = 0, g_us = 0, g_rem_cycles = 0;
 
 void pins() {
@@ -50,6 +51,10 @@ std::uint32_t now_us() {
   g_rem_cycles %= per_us;
   return g_us;
 }
+
+std::uint32_t systick_up() { return ~at<SysTickRegs>(kSysTickBase).CVR & kSysTickMask; }
+std::uint32_t irq_counts() { return g_irq_counts; }
+void add_irq_counts(std::uint32_t started) { g_irq_counts = g_irq_counts + ((systick_up() - started) & kSysTickMask); }
 
 void set_systick_hz(std::uint32_t hz) {
   now_us();  // what passed so far, at the old rate
@@ -109,4 +114,9 @@ app::AppEnd run_app(can::CanTransport& bus, app::TickSource& ticks, app::Clock& 
 
 }  // namespace wam::board::stm32f4::shell
 
-extern "C" void USART2_IRQHandler() { wam::board::stm32f4::shell::console_uart().on_irq(); }
+extern "C" void USART2_IRQHandler() {
+  namespace shell = wam::board::stm32f4::shell;
+  const std::uint32_t t0 = shell::systick_up();
+  shell::console_uart().on_irq();
+  shell::add_irq_counts(t0);
+}

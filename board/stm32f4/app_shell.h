@@ -42,6 +42,14 @@ std::uint32_t now_us();
 // The core clock SysTick counts, as the clock tree set it (an emulator may differ: pil_main.cpp).
 void set_systick_hz(std::uint32_t hz);
 
+// SysTick as an up-counter (24 bits), and the counts spent in the UART interrupts so far: a
+// work clock that leaves them out measures the tick's own work (pil_main.cpp's does).
+inline constexpr std::uint32_t kSysTickMask = 0x00FFFFFFu;
+std::uint32_t systick_up();
+std::uint32_t irq_counts();
+// Called by an interrupt handler at its end with systick_up() read at its start.
+void add_irq_counts(std::uint32_t started);
+
 // The application's console port: the UART's rings, a few command bytes per poll.
 class UartConsole final : public app::Console {
  public:

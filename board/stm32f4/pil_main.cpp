@@ -53,20 +53,27 @@ class Lockstep final : public wam::app::TickSource {
 };
 
 // Microseconds as the shell counts them; work in SysTick counts (up-counting, 24 bits), which
-// under -icount shift=0 are 1e9 / 168e6 instructions each.
+// under -icount shift=0 are 1e9 / 168e6 instructions each, less the counts spent in the UART
+// interrupts: the link's bytes keep arriving while the master decodes the first replies, and
+// their interrupts are the transport's work, not the tick's (what is left of each, its entry
+// and exit around the two SysTick reads, is a few instructions).
 class IcountClock final : public wam::app::Clock {
  public:
   std::uint32_t now_us() override { return shell::now_us(); }
-  std::uint32_t cycles() override { return ~s::at<s::SysTickRegs>(s::kSysTickBase).CVR & 0x00FFFFFFu; }
+  std::uint32_t cycles() override { return (shell::systick_up() - shell::irq_counts()) & shell::kSysTickMask; }
   bool has_cycles() const override { return true; }
-  std::uint32_t cycle_mask() const override { return 0x00FFFFFFu; }
+  std::uint32_t cycle_mask() const override { return shell::kSysTickMask; }
   const char* cycle_unit() const override { return "instructions (QEMU -icount shift=0)"; }
   float units_per_cycle() const override { return 1e9f / static_cast<float>(kQemuSysTickHz); }
 };
 
 }  // namespace
 
-extern "C" void USART1_IRQHandler() { g_link.on_irq(); }
+extern "C" void USART1_IRQHandler() {
+  const std::uint32_t t0 = shell::systick_up();
+  g_link.on_irq();
+  shell::add_irq_counts(t0);
+}
 
 int wam::board::image_main() {
   const shell::BringUp b = shell::bring_up(
