@@ -21,3 +21,7 @@ wam_warnings(test_contract_socketcan)
 add_test(NAME contract_socketcan
   COMMAND ${PROJECT_SOURCE_DIR}/tests/sim/run_vcan.sh $<TARGET_FILE:test_contract_socketcan> ${PROJECT_SOURCE_DIR}/scripts/vm-run)
 set_tests_properties(contract_socketcan PROPERTIES LABELS "contract;can;socketcan;vcan" TIMEOUT 1000 COST 30)
+
+# The firmware's SLCAN transport (wam/can/slcan_stream.h, the PIL image's bus) over a bounded
+# byte stream.
+wam_test(test_contract_slcan_stream LABELS contract can slcan SOURCES slcan_stream_rig.cpp)
