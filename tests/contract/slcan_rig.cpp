@@ -89,15 +89,9 @@ class SlcanRig {
     }
   }
   void peer_send_later(const CanFrame& f, std::uint32_t delay_us) {
-    peer_settle();
-    later_ = std::thread([this, f, delay_us] {
-      std::this_thread::sleep_for(std::chrono::microseconds(delay_us));
-      peer_send(f);
-    });
+    later_.start(delay_us, [this, f] { peer_send(f); });
   }
-  void peer_settle() {
-    if (later_.joinable()) later_.join();
-  }
+  void peer_settle() { later_.settle(); }
   // An adapter's error reply: the BELL (slcan.h). Not a frame; the transport skips it.
   void peer_error() { write_all("\a", 1); }
   // The peer stops reading: the socket fills, then the port's buffer.
@@ -125,7 +119,7 @@ class SlcanRig {
   can::SlcanLineReader reader_;
   char rx_[4096] = {};
   std::size_t rx_len_ = 0, rx_pos_ = 0;
-  std::thread later_;
+  LaterThread later_;
 };
 
 INSTANTIATE_TYPED_TEST_SUITE_P(Slcan, TransportContract, SlcanRig);

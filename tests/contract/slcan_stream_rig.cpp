@@ -100,15 +100,9 @@ class SlcanStreamRig {
     }
   }
   void peer_send_later(const CanFrame& f, std::uint32_t delay_us) {
-    peer_settle();
-    later_ = std::thread([this, f, delay_us] {
-      std::this_thread::sleep_for(std::chrono::microseconds(delay_us));
-      peer_send(f);
-    });
+    later_.start(delay_us, [this, f] { peer_send(f); });
   }
-  void peer_settle() {
-    if (later_.joinable()) later_.join();
-  }
+  void peer_settle() { later_.settle(); }
   // An adapter's error reply: the BELL (slcan.h). Not a frame; the transport skips it.
   void peer_error() { stream_.put("\a", 1); }
   // The peer stops draining the TX side: it fills.
@@ -119,7 +113,7 @@ class SlcanStreamRig {
   can::SlcanStream dut_{stream_};
   bool stalled_ = false;
   can::SlcanLineReader reader_;
-  std::thread later_;
+  LaterThread later_;
 };
 
 INSTANTIATE_TYPED_TEST_SUITE_P(SlcanStream, TransportContract, SlcanStreamRig);

@@ -98,6 +98,30 @@ struct Capabilities {
   bool link_loss;               // the peer can hang up the line (TransportLinkLossContract)
 };
 
+// For a rig whose peer is on another thread's side of a real medium (a socket, a locked stream):
+// a frame sent after a delay, from a thread of its own. settle() joins it.
+class LaterThread {
+ public:
+  LaterThread() = default;
+  LaterThread(const LaterThread&) = delete;
+  LaterThread& operator=(const LaterThread&) = delete;
+  ~LaterThread() { settle(); }
+  template <typename Send>
+  void start(std::uint32_t delay_us, Send send) {
+    settle();
+    t_ = std::thread([delay_us, send] {
+      std::this_thread::sleep_for(std::chrono::microseconds(delay_us));
+      send();
+    });
+  }
+  void settle() {
+    if (t_.joinable()) t_.join();
+  }
+
+ private:
+  std::thread t_;
+};
+
 // A rig is a class with (the fixture checks this with static_asserts):
 //   static constexpr const char* kName;  static constexpr Capabilities kCaps;
 //   Rig();                       std::string problem() const  (empty: ready; else why not)
