@@ -357,24 +357,9 @@ void run_with(BusRecorder& bus, const CtrlOptions& o, std::ostream* csv, const s
   ac.rate_hz = o.rate_hz;
   ac.idle_when_done = true;
   ac.max_late_periods = o.max_late_periods;
-  // The task is planned before anything goes on the bus: a bad one is a usage error.
-  {
-    app::TaskSequence<S> probe;
-    const app::SequenceCheck c = probe.init(o.task, make_wam4_model<double>(), o.sequence);
-    if (!c.ok()) {
-      char b[200];
-      if (!c.path.ok())
-        std::snprintf(b, sizeof b, "task: %s (at s = %.4f)", app::path_error_name(c.path.error), c.path.s);
-      else
-        std::snprintf(b, sizeof b, "task: an approach or lift pose is out of reach or outside the joint limits");
-      r->error = b;
-      return;
-    }
-  }
   HostTicks ticks(o.realtime, 1.0 / o.rate_hz);
   HostClock clock;
   HostConsole console(o.quiet, o.autostart, stop);
-  if (csv) *csv << kCtrlHeader << "\n";
   HostObserver<S> obs(csv, ticks, 1.0 / o.rate_hz);
   bus.reset_counts();
   // Count the start-up frames apart: the recorder is reset when the app reports TORQUE (its
@@ -397,6 +382,19 @@ void run_with(BusRecorder& bus, const CtrlOptions& o, std::ostream* csv, const s
   // The app holds the core, the master and the plan (a few KiB): on the heap here, static on the
   // board.
   auto a = std::make_unique<app::ContactApp<S>>(bus, ticks, clock, marker, ac);
+  // The task is planned before anything goes on the bus (once: run() uses this plan): a bad
+  // one is a usage error.
+  const app::SequenceCheck& c = a->plan();
+  if (!c.ok()) {
+    char b[200];
+    if (!c.path.ok())
+      std::snprintf(b, sizeof b, "task: %s (at s = %.4f)", app::path_error_name(c.path.error), c.path.s);
+    else
+      std::snprintf(b, sizeof b, "task: an approach or lift pose is out of reach or outside the joint limits");
+    r->error = b;
+    return;
+  }
+  if (csv) *csv << kCtrlHeader << "\n";
   r->end = a->run(&obs);
   r->startup = a->startup_report();
   r->started = r->startup.ok() && r->end != app::AppEnd::kStartupFailed;

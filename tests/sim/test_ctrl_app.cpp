@@ -433,6 +433,19 @@ TEST(CtrlApp, ServerAppliesTheDriveNoiseItIsGiven) {
   EXPECT_GT(fb, 3.0);
 }
 
+TEST(CtrlApp, ATaskThatCannotBePlannedIsRefusedBeforeTheBusIsTouched) {
+  Loop l;
+  CtrlOptions o = Loop::lockstep();
+  o.task.path_end = Eigen::Vector2d(3.0, 0.0);  // 3 m away: out of the arm's reach
+  std::ostringstream csv;
+  CtrlResult r;
+  run_ctrl(l.rec, o, &csv, nullptr, &r);
+  EXPECT_NE(r.error.find("task: "), std::string::npos) << r.error;
+  EXPECT_FALSE(r.started);
+  EXPECT_EQ(l.rec.sent().frames, 0);  // not one frame: the arm was never asked anything
+  EXPECT_TRUE(csv.str().empty());
+}
+
 TEST(CtrlApp, NoArmOnTheBusIsAClearStartupFailure) {
   MemoryBus bus;
   MemoryBus::Endpoint& host = bus.attach("wam-ctrl");

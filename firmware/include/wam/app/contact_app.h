@@ -219,10 +219,22 @@ class ContactApp {
   }
 
   // 1–5 of the header. `observer` (may be null) sees every TORQUE tick.
+  // 1. of run(): the task planned (in double: the IK at the path's knots and the poses) and the
+  // contact prepared, once; run() does it if it has not been done. A shell may call it first,
+  // to refuse a task that cannot be planned before anything goes on the bus.
+  const SequenceCheck& plan() {
+    if (!planned_) {
+      check_ = seq_.init(cfg_.task, make_wam4_model<double>(), cfg_.sequence);
+      if (check_.ok()) contact_ = HybridController<S>::prepare_plane_contact(seq_.plane_normal(), seq_.plane_point());
+      planned_ = true;
+    }
+    return check_;
+  }
+
   AppEnd run(TickObserver<S>* observer) {
     end_ = AppEnd::kNone;
     // 1. The plan.
-    const SequenceCheck sc_ = seq_.init(cfg_.task, make_wam4_model<double>(), cfg_.sequence);
+    const SequenceCheck& sc_ = plan();
     if (!sc_.ok()) {
       Line l;
       l << "wam-app: the task cannot be planned: ";
@@ -231,7 +243,6 @@ class ContactApp {
       say(l);
       return end_ = AppEnd::kPlanFailed;
     }
-    contact_ = HybridController<S>::prepare_plane_contact(seq_.plane_normal(), seq_.plane_point());
     // 2. Start-up.
     startup_ = master_.startup();
     if (!startup_.ok()) {
@@ -493,6 +504,8 @@ class ContactApp {
   typename HybridController<S>::PreparedContact contact_;  // the task's plane (Eq. 40 done once)
   WamBusMaster<S> master_;
   TaskSequence<S> seq_;
+  SequenceCheck check_;
+  bool planned_ = false;
   StartupReport startup_;
   AppCounters counters_;
   ProfileStats profile_all_, profile_force_;
