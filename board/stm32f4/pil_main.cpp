@@ -60,7 +60,16 @@ class Lockstep final : public wam::app::TickSource {
 class IcountClock final : public wam::app::Clock {
  public:
   std::uint32_t now_us() override { return shell::now_us(); }
-  std::uint32_t cycles() override { return (shell::systick_up() - shell::irq_counts()) & shell::kSysTickMask; }
+  // The interrupts' count must be the one that went with the SysTick read: an interrupt between
+  // the two reads would make this stamp short by its length (and a span end before its start),
+  // so the reads repeat until no interrupt came in between.
+  std::uint32_t cycles() override {
+    for (;;) {
+      const std::uint32_t irq = shell::irq_counts();
+      const std::uint32_t t = shell::systick_up();
+      if (shell::irq_counts() == irq) return (t - irq) & shell::kSysTickMask;
+    }
+  }
   bool has_cycles() const override { return true; }
   std::uint32_t cycle_mask() const override { return shell::kSysTickMask; }
   const char* cycle_unit() const override { return "instructions (QEMU -icount shift=0)"; }
@@ -94,6 +103,7 @@ int wam::board::image_main() {
   ac.rate_hz = kRateHz;
   ac.idle_when_done = true;  // the run ends with the task: zero torque, IDLE, exit
   ac.master.reply_timeout_us = kReplyTimeoutUs;
+  ac.lockstep = true;
   const wam::app::AppEnd end = shell::run_app(bus, ticks, clock, ac);
   const wam::can::SlcanStreamCounters& k = bus.counters();
   shell::say("wam-fw: link: ", shell::dec(static_cast<std::uint32_t>(k.frames_sent)), " frames sent, ");
