@@ -55,6 +55,35 @@ TEST(VelocityEstimator, FiltersAtItsCutoff) {
   EXPECT_NEAR(peak, 1.0 / std::sqrt(2.0), 0.02);
 }
 
+// After samples that did not come, the difference spans the time since the last sample and
+// the filter advances as many periods: on a ramp the estimate stays the ramp's slope (counting
+// the gap as one period would read twice the speed), and a gap of k periods filters as k
+// updates on the ramp's samples would.
+TEST(VelocityEstimator, AGapBetweenSamplesIsTheTimeBetweenThem) {
+  VelocityEstimator<double, 4> a;
+  ASSERT_TRUE(a.configure(180.0, 0.001));
+  const Vec4d v(0.5, -0.2, 1.0, 0.0);
+  for (int k = 0; k < 2000; ++k) a.update(v * (k * 0.001));
+  ASSERT_LT((a.velocity() - v).norm(), 1e-9);
+  // Two samples missing: the next comes 3 periods after the last.
+  a.update(v * (2002 * 0.001), 3u);
+  EXPECT_LT((a.velocity() - v).norm(), 1e-9) << a.velocity().transpose();
+  // A speed change seen through a gap: one update of 3 periods = 3 updates of 1 on the line.
+  const Vec4d w(-0.3, 0.4, 0.1, 0.2);
+  const Vec4d q0 = v * 2.002;
+  VelocityEstimator<double, 4> c, d;
+  ASSERT_TRUE(c.configure(180.0, 0.001));
+  ASSERT_TRUE(d.configure(180.0, 0.001));
+  c.update(q0);
+  d.update(q0);
+  c.update(q0 + w * 0.003, 3u);
+  for (int i = 1; i <= 3; ++i) d.update(q0 + w * (0.001 * i));
+  EXPECT_LT((c.velocity() - d.velocity()).norm(), 1e-12) << c.velocity().transpose() << " vs " << d.velocity().transpose();
+  // A long gap: the estimate is the average speed over it.
+  c.update(q0 + w * 0.003 + v * 0.1, 100u);
+  EXPECT_LT((c.velocity() - v).norm(), 1e-4);
+}
+
 TEST(VelocityEstimator, RejectsBadConfiguration) {
   VelocityEstimator<float, 4> v;
   EXPECT_FALSE(v.configure(-1.0f, 0.001f));

@@ -121,7 +121,9 @@ void VirtualWamServer::on_torque() {
 }
 
 int VirtualWamServer::step(double now_s) {
-  if (end_ != ServeEnd::kRunning) return 0;
+  // Once the master has put the arm idle the pucks still answer (a real WAM does: the master
+  // reads MODE back); after a watchdog trip or a divergence nothing does.
+  if (end_ != ServeEnd::kRunning && end_ != ServeEnd::kMasterDone) return 0;
   const int n = mode_ == TimeMode::kRealTime ? wam_->tick_wall(now_s) : wam_->poll();
   if (end_ != ServeEnd::kRunning) return n;
   if (wam_->faults().watchdog_latched) end_ = ServeEnd::kWatchdog;

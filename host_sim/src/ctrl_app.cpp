@@ -52,7 +52,8 @@ Commands on stdin (one per line): start, idle (stop now: zero torque, IDLE), sta
   --time MODE           realtime (default: ticks on wall-clock deadlines, period jitter measured)
                         or lockstep (each tick as soon as the last is done: for wam-sim --can
                         in lockstep)
-  --reply-timeout US    wait for each expected reply at most US microseconds (default 400)
+  --reply-timeout US    a request's replies must all come within US microseconds of it (one
+                        window per tick, not per frame; default 800)
   --max-missed N        missed ticks in a row before MODE = IDLE and stop (default 5)
   --max-late N          real time: a tick so late that N periods passed stops the task (default 5)
   --no-ft               run without the F/T sensor (the force loop then sees zero)
@@ -357,6 +358,7 @@ void run_with(BusRecorder& bus, const CtrlOptions& o, std::ostream* csv, const s
   ac.rate_hz = o.rate_hz;
   ac.idle_when_done = true;
   ac.max_late_periods = o.max_late_periods;
+  ac.lockstep = !o.realtime;
   HostTicks ticks(o.realtime, 1.0 / o.rate_hz);
   HostClock clock;
   HostConsole console(o.quiet, o.autostart, stop);
@@ -407,13 +409,11 @@ void run_with(BusRecorder& bus, const CtrlOptions& o, std::ostream* csv, const s
   r->tx = bus.sent();
   r->rx = bus.received();
   r->error_frames = bus.error_frames();
-  // Per tick: the control cycle's frames, without the telemetry and the shutdown's two frames.
+  // Per tick: the control cycle's frames, without the telemetry and the stop's (zero torque,
+  // IDLE and its read-back, which the master counts).
   const double nt = static_cast<double>(std::max(1L, r->counters.ticks));
-  const long shutdown_frames = r->counters.ticks > 0 ? 2 : 0;
-  const long shutdown_bits = r->counters.ticks > 0
-                                 ? static_cast<long>(can::frame_bits_worst_case(can::kPackedTorqueDlc) +
-                                                     can::frame_bits_worst_case(can::kSetDlc))
-                                 : 0;
+  const long shutdown_frames = r->counters.ticks > 0 ? r->counters.shutdown_frames : 0;
+  const long shutdown_bits = r->counters.ticks > 0 ? r->counters.shutdown_bits : 0;
   r->frames_per_tick =
       static_cast<double>(r->tx.frames + r->rx.frames - r->app.telemetry_frames - shutdown_frames) / nt;
   r->bits_per_tick = static_cast<double>(r->tx.bits_worst_case + r->rx.bits_worst_case - r->app.telemetry_bits -

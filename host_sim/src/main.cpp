@@ -215,7 +215,11 @@ int serve_can(const CliOptions& o, const fs::path& dir) {
   long frames = 0;
   int rc = 0;
   std::string why;
-  while (!g_stop && srv->end() == ServeEnd::kRunning) {
+  // After the master has put the arm idle, the pucks answer for a moment more (its read-back of
+  // MODE), until the bus has been quiet for kGraceS.
+  constexpr double kGraceS = 0.25;
+  while (!g_stop && (srv->end() == ServeEnd::kRunning ||
+                     (srv->end() == ServeEnd::kMasterDone && monotonic_s() - last_frame < kGraceS))) {
     // Lockstep needs nothing but frames; real time advances the plant at least every 200 µs.
     if (wait_readable(o.can_realtime ? 200u : 20000u) < 0) {
       why = "reading " + bus_name + " failed";

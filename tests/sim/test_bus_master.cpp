@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
 #include <sstream>
 
 #include "wam/app/wam_bus_master.h"
@@ -188,6 +189,147 @@ TEST(BusMaster, HoldsOnceThenZeroThenIdleWhenTheArmGoesSilent) {
   EXPECT_TRUE(r.wam->faults().watchdog_latched);
   EXPECT_EQ(r.wam->motor_mode(1), can::MotorMode::kIdle);
   EXPECT_TRUE(r.wam->held_joint_torque().isZero());
+}
+
+// A transport in front of the master's that keeps back the next position reply of one puck
+// and hands it up later, first of all, as a reply a whole period late would come; it notes
+// whether that happened before or after the master's next request.
+class LateReply final : public can::CanTransport {
+ public:
+  explicit LateReply(can::CanTransport& inner) : inner_(inner) {}
+  can::CanStatus send(const can::CanFrame& f) override {
+    ++sent_;
+    return inner_.send(f);
+  }
+  can::CanStatus receive(can::CanFrame& f, std::uint32_t timeout_us) override {
+    if (release_ && held_) {
+      f = *held_;
+      held_.reset();
+      release_ = false;
+      delivered_after_sends_ = sent_ - sends_at_release_;
+      return can::CanStatus::kOk;
+    }
+    const can::CanStatus st = inner_.receive(f, timeout_us);
+    if (st == can::CanStatus::kOk && hold_ && !held_ && can::decode_id(f.id).is_group &&
+        can::decode_id(f.id).receiver_or_group == can::group::kPosition && can::decode_id(f.id).sender == puck_) {
+      held_ = f;
+      hold_ = false;
+      return inner_.receive(f, timeout_us);
+    }
+    return st;
+  }
+  void hold_next_from(std::uint8_t puck) {
+    hold_ = true;
+    puck_ = puck;
+  }
+  void release() {
+    release_ = true;
+    sends_at_release_ = sent_;
+  }
+  long delivered_after_sends() const { return delivered_after_sends_; }
+  bool holding() const { return held_.has_value(); }
+
+ private:
+  can::CanTransport& inner_;
+  bool hold_ = false, release_ = false;
+  std::uint8_t puck_ = 0;
+  std::optional<can::CanFrame> held_;
+  long sent_ = 0, sends_at_release_ = 0, delivered_after_sends_ = -1;
+};
+
+TEST(BusMaster, AReplyThatCameAfterItsTickIsNeverTheNextTicks) {
+  Rig r;
+  LateReply late(r.host);
+  r.master = std::make_unique<WamBusMaster<double>>(late, r.ctl, BusMasterConfig{});
+  ASSERT_TRUE(r.start().ok());
+  for (int k = 0; k < 50; ++k) ASSERT_TRUE(r.tick(k * 0.001).ran);
+  late.hold_next_from(can::node::kPuck2);
+  EXPECT_FALSE(r.tick(0.050).ran);  // puck 2's reply is missing from this tick: held torque
+  ASSERT_TRUE(late.holding());
+  late.release();                   // ... and is waiting when the next tick starts
+  const app::MasterTick<double> t = r.tick(0.051);
+  EXPECT_TRUE(t.ran);
+  // The late reply was taken before the tick's requests went out (drained), not as its answer.
+  EXPECT_EQ(late.delivered_after_sends(), 0) << "the late reply was handed up after the tick's request";
+  const auto& c = r.master->counters();
+  EXPECT_EQ(c.stale_frames, 1);
+  EXPECT_EQ(c.unexpected_frames, 0);  // no duplicate: each puck's one fresh reply
+  EXPECT_EQ(c.late_windows, 1);
+  EXPECT_EQ(r.host.pending(), 0u);
+}
+
+// With a clock, a request's replies have one window in all: a stream of frames that are not the
+// answer cannot keep the master waiting frame after frame (64 of them, 64 timeouts, before).
+TEST(BusMaster, TheReplyWindowIsBoundedInTimeNotInFrames) {
+  struct Babble final : can::CanTransport {
+    can::CanTransport& inner;
+    bool on = false;
+    std::uint32_t now = 0;
+    long waits = 0;  // receives with a timeout while babbling
+    explicit Babble(can::CanTransport& i) : inner(i) {}
+    can::CanStatus send(const can::CanFrame& f) override { return inner.send(f); }
+    can::CanStatus receive(can::CanFrame& f, std::uint32_t timeout_us) override {
+      now += 10;
+      if (!on || timeout_us == 0) return inner.receive(f, timeout_us);
+      ++waits;
+      now += 300;  // a frame nobody asked for every 300 µs
+      f = can::CanFrame{};
+      f.id = 0x3AB;  // from node 29, to node 11: not an answer to anything
+      f.dlc = 1;
+      return can::CanStatus::kOk;
+    }
+  };
+  struct FakeClock final : app::Clock {
+    const std::uint32_t* now = nullptr;
+    std::uint32_t now_us() override { return *now; }
+  };
+  Rig r;
+  Babble bus(r.host);
+  FakeClock clock;
+  clock.now = &bus.now;
+  BusMasterConfig mc;
+  mc.reply_timeout_us = 800;
+  r.master = std::make_unique<WamBusMaster<double>>(bus, r.ctl, mc, &clock);
+  ASSERT_TRUE(r.start().ok());
+  for (int k = 0; k < 20; ++k) ASSERT_TRUE(r.tick(k * 0.001).ran);
+  bus.on = true;
+  const std::uint32_t t0 = bus.now;
+  EXPECT_FALSE(r.tick(0.020).ran);
+  EXPECT_LE(bus.waits, 3) << "receives in one tick's window";   // 300 µs each: the window closes at the third
+  EXPECT_LE(bus.now - t0, 800u + 2u * 300u);
+  EXPECT_EQ(r.master->counters().late_windows, 1);
+  bus.on = false;
+  r.bus.flush_delayed();
+}
+
+// The stop reads MODE back from every puck and says whether IDLE was confirmed; on a silent
+// bus it tries one round, not three, and says it was not.
+TEST(BusMaster, TheStopConfirmsIdleOrSaysItCouldNot) {
+  {
+    Rig r;
+    ASSERT_TRUE(r.start().ok());
+    for (int k = 0; k < 20; ++k) ASSERT_TRUE(r.tick(k * 0.001).ran);
+    const long sent0 = r.master->counters().frames_sent;
+    EXPECT_TRUE(r.master->shutdown());
+    const auto& c = r.master->counters();
+    EXPECT_EQ(c.idle_confirmed, 1);
+    EXPECT_EQ(c.idle_unconfirmed, 0);
+    EXPECT_EQ(c.frames_sent - sent0, 1 + 1 + 4);  // zero torque, IDLE, GET MODE to each puck
+    EXPECT_EQ(c.shutdown_frames, 6 + 4);          // and the four replies
+    EXPECT_GT(c.shutdown_bits, 0);
+    for (int p = 1; p <= 4; ++p) EXPECT_EQ(r.wam->motor_mode(p), can::MotorMode::kIdle);
+    EXPECT_EQ(r.master->state(), WamBusMaster<double>::State::kStopped);
+  }
+  {
+    Rig r;
+    ASSERT_TRUE(r.start().ok());
+    for (int k = 0; k < 20; ++k) ASSERT_TRUE(r.tick(k * 0.001).ran);
+    r.bus.set_faults(BusFaults{1.0, 0.0, 0.0, 0.0, 3, 1});  // nothing gets through any more
+    const long sent0 = r.master->counters().frames_sent;
+    EXPECT_FALSE(r.master->shutdown());
+    EXPECT_EQ(r.master->counters().idle_unconfirmed, 1);
+    EXPECT_EQ(r.master->counters().frames_sent - sent0, 1 + 1 + 4);  // one round: nobody answers
+  }
 }
 
 TEST(BusMaster, OldFirmwareUsesItsOwnPropertyIds) {

@@ -73,12 +73,16 @@ TEST(CtrlApp, RunsTheContactTaskThroughTheServer) {
   // The bus from what went through the recorder: 9 frames and 835 worst-case bits per tick
   // (spec §5: GET P, GET FT, 4 positions, 2 F/T, 1 packed torque), 83.5 % at 1 kHz; besides
   // them the application's telemetry (phase reports at the start and the end, one timing report
-  // after the first second) and the shutdown's zero torque and MODE = IDLE.
+  // after the first second) and the stop: zero torque, MODE = IDLE, and MODE read back from the
+  // four pucks (confirmed).
   EXPECT_EQ(r.app.telemetry_frames, 3);
   EXPECT_EQ(r.app.phase_changes, 1);
   EXPECT_EQ(r.end, app::AppEnd::kDone);
-  EXPECT_EQ(r.tx.frames, 3 * 1001 + 3 + 2);
-  EXPECT_EQ(r.rx.frames, 6 * 1001);
+  EXPECT_EQ(r.tx.frames, 3 * 1001 + 3 + 2 + 4);
+  EXPECT_EQ(r.rx.frames, 6 * 1001 + 4);
+  EXPECT_EQ(r.counters.idle_confirmed, 1);
+  EXPECT_EQ(r.counters.shutdown_frames, 2 + 4 + 4);
+  EXPECT_EQ(r.counters.stale_frames, 0);
   EXPECT_DOUBLE_EQ(r.frames_per_tick, 9.0);
   EXPECT_DOUBLE_EQ(r.bits_per_tick, 835.0);
   EXPECT_DOUBLE_EQ(r.load_1khz, 0.835);
@@ -180,7 +184,7 @@ TEST(CtrlApp, RunsTheFullSequenceAndTheServerScoresThePath) {
         if (row.size() > std::strlen(ph) && row.compare(row.size() - std::strlen(ph), std::strlen(ph), ph) == 0) ++force_rows;
     }
     EXPECT_EQ(rows, r.counters.ticks);
-    EXPECT_EQ(r.rx.frames, 4 * rows + 2 * force_rows);
+    EXPECT_EQ(r.rx.frames, 4 * rows + 2 * force_rows + 4);  // and the stop's MODE read-back
     std::printf("[ measured ] full sequence (%s): %ld ticks (%ld with F/T), path: joint RMS %.3g %.3g %.3g %.3g mrad, "
                 "force RMS %.3g N\n",
                 use_float ? "float" : "double", rows, force_rows, 1e3 * m.joint_rms_error_rad(0),
@@ -673,7 +677,7 @@ TEST(CtrlCli, DefaultsAndEveryOption) {
   EXPECT_TRUE(d.realtime);
   EXPECT_DOUBLE_EQ(d.rate_hz, 1000.0);
   EXPECT_DOUBLE_EQ(d.task.duration_s, 1.0);
-  EXPECT_EQ(d.master.reply_timeout_us, 400u);
+  EXPECT_EQ(d.master.reply_timeout_us, 800u);
   CtrlOptions a;
   ASSERT_TRUE(parse_ctrl_cli({"--duration", "0.4", "--task", "long", "--can", "can1", "--rate", "500", "--float",
                               "--time", "lockstep", "--reply-timeout", "900", "--max-missed", "7", "--no-ft", "--out",

@@ -145,6 +145,11 @@ struct AppConfig {
   std::uint32_t start_wait_ticks = 0; // give up waiting for the start command after this many (0: never)
   bool bus_telemetry = true;          // the timing and phase reports on the bus
   bool profile = true;                // time each tick's parts (tick_profile.h) where the clock counts work
+  // Lockstep pacing (a simulated WAM, the PIL image): the replies' waits are not windows on the
+  // clock, since the simulated arm answers in the simulation's time, which the clock does not
+  // measure; each receive still waits at most master.reply_timeout_us. Off (the board, real
+  // time): one window on the clock per request.
+  bool lockstep = false;
 };
 
 enum class AppEnd : std::uint8_t {
@@ -213,7 +218,7 @@ class ContactApp {
 
   ContactApp(can::CanTransport& bus, TickSource& ticks, Clock& clock, Console& console, const AppConfig& cfg)
       : bus_(bus), ticks_(ticks), clock_(clock), console_(console), cfg_(cfg), ctl_(make_wam4_model<S>()),
-        master_(bus, configured(ctl_, cfg), cfg.master) {
+        master_(bus, configured(ctl_, cfg), cfg.master, cfg.lockstep ? nullptr : &clock) {
     if (cfg_.profile) master_.set_profiler(&clock_);
     prof_mask_ = clock_.cycle_mask();
   }
@@ -305,6 +310,7 @@ class ContactApp {
       if (c == Command::kUnknown) say("wam-app: unknown command (start, idle, status)");
       const std::uint32_t us0 = clock_.now_us(), cy0 = clock_.cycles();
       Step st;
+      st.periods = periods;
       control_tick(st);
       const std::uint32_t work_us = clock_.now_us() - us0, work_cy = (clock_.cycles() - cy0) & prof_mask_;
       if (observer) {
@@ -389,6 +395,7 @@ class ContactApp {
     MasterTick<S> out;
     S fz = S(0);
     bool phase_changed = false;
+    std::uint32_t periods = 1;  // since the previous tick (the pacing's)
   };
 
   // One control tick: the sequence's reference, the master's tick (requests, replies, the core,
@@ -402,7 +409,7 @@ class ContactApp {
     apply_contact(st.ref);
     const std::uint32_t ref_counts = prof ? (clock_.cycles() - t0) & prof_mask_ : 0u;
     master_.set_force_sensing(st.ref.sense_ft);
-    st.out = master_.tick(st.ref.qd, st.ref.dqd, st.ref.ddqd, st.ref.wrench);
+    st.out = master_.tick(st.ref.qd, st.ref.dqd, st.ref.ddqd, st.ref.wrench, st.periods);
     t0 = prof ? clock_.cycles() : 0u;
     st.fz = st.out.ran && st.ref.sense_ft ? -seq_.plane_normal().dot(st.out.wrench_measured.template head<3>()) : S(0);
     st.phase_changed = seq_.advance(1, period_, st.out.ran, st.fz, st.out.q);

@@ -39,8 +39,13 @@
 namespace wam::app {
 
 struct BusMasterConfig {
-  std::uint32_t reply_timeout_us = 400;  // wait for each expected reply at most this long
+  // The replies to one request (a tick's GET P and GET FT; one GET at start-up) must all come
+  // within this long of it: one window for them all, not one per frame (with a clock; without
+  // one, each receive waits at most this long). 800 µs: a 1 kHz cycle's replies take at most
+  // about 600 µs of a 1 Mbit/s bus (spec §5), and the torque frame must follow in the period.
+  std::uint32_t reply_timeout_us = 800;
   int max_missed_ticks = 5;              // then MODE = IDLE and stop
+  int idle_confirm_rounds = 3;           // the stop: MODE = IDLE sent and read back, at most this often
   bool use_force_sensor = true;
   int wake_polls = 20;                   // STAT polls after SET STAT = 2
   double velocity_cutoff_rad_s = 180.0;  // libbarrett's filter (spec sheet §2)
@@ -84,6 +89,12 @@ struct BusMasterCounters {
   long malformed_frames = 0;      // frames that failed to decode
   long send_failures = 0;
   long frames_sent = 0, frames_received = 0;
+  long stale_frames = 0;          // frames already waiting when a tick's requests went out (drained)
+  long late_windows = 0;          // ticks whose reply window closed with replies missing
+  long idle_confirmed = 0;        // stops whose MODE = IDLE every puck read back
+  long idle_unconfirmed = 0;      // stops where some puck did not (no answer, or another mode)
+  long shutdown_frames = 0;       // frames sent and received by the stops (zero torque, IDLE, read-back)
+  long shutdown_bits = 0;         // their worst-case bits (spec §5)
 };
 
 template <typename S>
@@ -106,8 +117,10 @@ class WamBusMaster {
   // deadline stop or a failed step).
   enum class State : std::uint8_t { kUninitialised, kReady, kRunning, kStopped };
 
-  WamBusMaster(can::CanTransport& bus, HybridController<S>& controller, const BusMasterConfig& cfg)
-      : bus_(bus), ctl_(controller), cfg_(cfg), sense_ft_(cfg.use_force_sensor) {
+  // `clock` (may be null) bounds every wait for replies in time: one window per request.
+  WamBusMaster(can::CanTransport& bus, HybridController<S>& controller, const BusMasterConfig& cfg,
+               Clock* clock = nullptr)
+      : bus_(bus), ctl_(controller), cfg_(cfg), clock_(clock), sense_ft_(cfg.use_force_sensor) {
     vel_.configure(sc<S>(cfg.velocity_cutoff_rad_s), controller.config().period_s);
   }
 
@@ -200,6 +213,7 @@ class WamBusMaster {
       return r;
     }
     const std::uint8_t required[] = {can::node::kPuck1, can::node::kPuck2, can::node::kPuck3, can::node::kPuck4};
+    torque_mode_sent_ = true;
     bool ok = set_group(can::group::kAllWamPucks, mode_id_, static_cast<std::int32_t>(can::MotorMode::kTorque));
     std::uint8_t bad = 0;
     for (std::uint8_t id : required) {
@@ -211,7 +225,8 @@ class WamBusMaster {
       }
     }
     if (!ok) {
-      set_group(can::group::kAllWamPucks, mode_id_, static_cast<std::int32_t>(can::MotorMode::kIdle));
+      // Some pucks may be in TORQUE now: the whole stop, IDLE read back, not a single frame.
+      shutdown();
       return fail(r, StartupStep::kSetMode, bad, can::ProtocolStatus::kOk);
     }
     vel_.reset();
@@ -233,10 +248,19 @@ class WamBusMaster {
   bool force_sensing() const { return sense_ft_; }
 
   // One control tick with the desired trajectory and wrench (the TickInput's desired fields).
-  MasterTick<S> tick(const Vec<S, Q>& qd, const Vec<S, Q>& dqd, const Vec<S, Q>& ddqd, const Vec6<S>& wrench_desired) {
+  // `periods`: control periods since the previous tick (1 on time; more after missed deadlines
+  // of the pacing), so that the velocity estimate spans the time between its samples.
+  MasterTick<S> tick(const Vec<S, Q>& qd, const Vec<S, Q>& dqd, const Vec<S, Q>& ddqd, const Vec6<S>& wrench_desired,
+                     std::uint32_t periods = 1) {
     MasterTick<S> out;
     if (state_ != State::kRunning) return out;
     ++counters_.ticks;
+    since_sample_ += periods == 0u ? 1u : periods;
+    // Nothing already waiting is an answer to this tick: a reply that came after its tick's
+    // window (or anything else) is drained before the requests go out. (The protocol carries no
+    // sequence number: a reply a whole period late that lands between this drain and the request
+    // cannot be told from a fresh one; the duplicate that then follows is counted.)
+    drain();
     // Requests: positions from the WAM group, then the F/T sensor.
     const bool ft = sense_ft_;
     bool sent = send(can::encode_get_position(p_id_).value);
@@ -270,6 +294,7 @@ class WamBusMaster {
       out.profile[TickPart::kDecode] += since(t0);
     });
     if (!sent || (have & want) != want) {
+      if (sent) ++counters_.late_windows;
       for (int k = 0; k < 4; ++k)
         if (!(have & (1u << k))) ++counters_.missing_position;
       if (ft) counters_.missing_ft += ((have & 0x10u) ? 0 : 1) + ((have & 0x20u) ? 0 : 1);
@@ -279,7 +304,8 @@ class WamBusMaster {
     missed_ = 0;
     std::uint32_t t0 = stamp();
     out.q = units_.counts_to_joint(counts);
-    vel_.update(out.q);
+    vel_.update(out.q, since_sample_);
+    since_sample_ = 0;
     out.dq = vel_.velocity();
     out.profile[TickPart::kEstimate] = since(t0);
     ForwardKinematics<S, Q> fk;
@@ -312,12 +338,34 @@ class WamBusMaster {
     return out;
   }
 
-  // Zero torque and MODE = IDLE; the master stops.
-  void shutdown() {
-    if (state_ == State::kUninitialised) return;
-    send(zero_torque_frame());
-    set_group(can::group::kAllWamPucks, mode_id_, static_cast<std::int32_t>(can::MotorMode::kIdle));
+  // Zero torque (once MODE = TORQUE was ever sent: before that no torque frame goes out at all)
+  // and MODE = IDLE, read back from every puck and sent again (at most idle_confirm_rounds
+  // times) until all four say IDLE; the master stops. Returns whether IDLE was confirmed. A
+  // round in which no puck answers at all ends the tries (the bus is silent: the pucks' own
+  // torque watchdog idles them).
+  bool shutdown() {
+    if (state_ == State::kUninitialised) return false;
+    const long f0 = counters_.frames_sent + counters_.frames_received;
+    count_bits_ = true;
+    if (torque_mode_sent_) send(zero_torque_frame());
+    bool confirmed = false;
+    for (int round = 0; round < (cfg_.idle_confirm_rounds < 1 ? 1 : cfg_.idle_confirm_rounds) && !confirmed; ++round) {
+      set_group(can::group::kAllWamPucks, mode_id_, static_cast<std::int32_t>(can::MotorMode::kIdle));
+      int idle = 0, answered = 0;
+      for (std::uint8_t id = can::node::kPuck1; id <= can::node::kPuck4; ++id) {
+        std::int32_t mode = -1;
+        if (get_property(id, mode_id_, mode) != can::ProtocolStatus::kOk) continue;
+        ++answered;
+        if (mode == static_cast<std::int32_t>(can::MotorMode::kIdle)) ++idle;
+      }
+      confirmed = idle == 4;
+      if (answered == 0) break;
+    }
+    count_bits_ = false;
+    ++(confirmed ? counters_.idle_confirmed : counters_.idle_unconfirmed);
+    counters_.shutdown_frames += counters_.frames_sent + counters_.frames_received - f0;
     state_ = State::kStopped;
+    return confirmed;
   }
 
   State state() const { return state_; }
@@ -345,7 +393,19 @@ class WamBusMaster {
       return false;
     }
     ++counters_.frames_sent;
+    if (count_bits_) counters_.shutdown_bits += can::frame_bits_worst_case(f.dlc);
     return true;
+  }
+
+  // Everything already waiting, taken and counted (a bounded number of frames).
+  void drain() {
+    for (int n = 0; n < kMaxFramesPerWait; ++n) {
+      can::CanFrame f;
+      const can::CanStatus st = bus_.receive(f, 0);
+      if (st == can::CanStatus::kTimeout) return;
+      if (st == can::CanStatus::kOk) ++counters_.stale_frames;
+      else ++counters_.malformed_frames;  // error frames and backend failures
+    }
   }
 
   void count_bad(can::ProtocolStatus) { ++counters_.malformed_frames; }
@@ -368,19 +428,29 @@ class WamBusMaster {
   }
   void count_unexpected() { ++counters_.unexpected_frames; }
 
-  // Receives until every bit of `want` is in `have` or a receive times out; each frame goes to
-  // `handle`. Bounded: at most kMaxFramesPerWait frames per call.
+  // Receives until every bit of `want` is in `have` or the request's window (reply_timeout_us
+  // from now, on the clock) has closed; each frame goes to `handle`. Bounded in time with a
+  // clock (without one, each receive waits at most reply_timeout_us) and in frames: at most
+  // kMaxFramesPerWait per call.
   template <typename Handler>
   void collect(std::uint32_t want, std::uint32_t& have, Handler&& handle) {
+    const std::uint32_t t0 = clock_ ? clock_->now_us() : 0u;
     for (int n = 0; n < kMaxFramesPerWait && (have & want) != want; ++n) {
+      std::uint32_t wait = cfg_.reply_timeout_us;
+      if (clock_) {
+        const std::uint32_t spent = clock_->now_us() - t0;
+        if (spent >= wait) return;  // the window is closed
+        wait -= spent;
+      }
       can::CanFrame f;
-      const can::CanStatus st = bus_.receive(f, cfg_.reply_timeout_us);
+      const can::CanStatus st = bus_.receive(f, wait);
       if (st == can::CanStatus::kTimeout) return;
       if (st != can::CanStatus::kOk) {
         ++counters_.malformed_frames;  // error frames and backend failures
         continue;
       }
       ++counters_.frames_received;
+      if (count_bits_) counters_.shutdown_bits += can::frame_bits_worst_case(f.dlc);
       handle(f);
     }
   }
@@ -492,6 +562,10 @@ class WamBusMaster {
   can::CanTransport& bus_;
   HybridController<S>& ctl_;
   BusMasterConfig cfg_;
+  Clock* clock_ = nullptr;
+  std::uint32_t since_sample_ = 0;  // periods since the velocity estimate's last sample
+  bool count_bits_ = false;         // in shutdown(): its frames' bits are counted apart
+  bool torque_mode_sent_ = false;   // MODE = TORQUE went out once (activate())
   can::PuckConversion<S> units_;
   VelocityEstimator<S, Q> vel_;
   State state_ = State::kUninitialised;

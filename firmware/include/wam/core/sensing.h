@@ -71,9 +71,22 @@ class VelocityEstimator {
     primed_ = false;
     velocity_.setZero();
   }
-  bool update(const Vec<S, N>& q) {
+  bool update(const Vec<S, N>& q) { return update(q, 1u); }
+  // A sample `periods` control periods after the last one (1: on time; more when samples did
+  // not come): the difference spans periods · T, and the filter advances as many periods,
+  // α_k = 1 − (1 − α)^k (from k = 64 on, 1 − α_k < 1e-5 at 180 rad/s and 1 kHz: taken as 1).
+  bool update(const Vec<S, N>& q, std::uint32_t periods) {
     if (!all_finite(q)) return false;
-    if (primed_) velocity_ += alpha_ * ((q - last_q_) / period_ - velocity_);
+    if (primed_) {
+      if (periods <= 1u) {
+        velocity_ += alpha_ * ((q - last_q_) / period_ - velocity_);
+      } else {
+        S keep = S(1);
+        for (std::uint32_t i = 0; i < periods && i < 64u; ++i) keep *= S(1) - alpha_;
+        if (periods >= 64u) keep = S(0);
+        velocity_ += (S(1) - keep) * ((q - last_q_) / (period_ * static_cast<S>(static_cast<int>(periods))) - velocity_);
+      }
+    }
     last_q_ = q;
     primed_ = true;
     return true;
