@@ -87,9 +87,76 @@ TEST(Decoupling, OpenLoopEq32) {
   expect_decoupled(ctl, 33);
 }
 
-TEST(Decoupling, ClosedLoopEq37AtZeroError) {
+// At zero tracking error and f̂c = f̂cd, Eq. 37 is Eq. 32: the same decoupling.
+TEST(Decoupling, ClosedLoopEq37ReducesToEq32AtZeroError) {
   auto ctl = make_controller(ControlLaw::kHybrid);
   expect_decoupled(ctl, 37);
+}
+
+// With tracking and force errors, the tick's torque is Eq. 37 term by term: H (q̈d + Ωmj (Kv ė +
+// Kp e)) + C + Jᵀ f̂cd + Ωfj Ki ∫ Jᵀ (f̂cd − f̂c) dt (Eqs. 44, 46), assembled here from the model
+// and the projectors, over the first tick (∫ = T Jᵀ (f̂cd − f̂c)) and a second with the integral
+// carried; and Ki = 0 switches the integral off without calling every tick clamped.
+TEST(Decoupling, ClosedLoopEq37WithTrackingAndForceErrors) {
+  StateSampler s(371);
+  int checked = 0;
+  for (int k = 0; k < 200; ++k) {
+    auto ctl = make_controller(ControlLaw::kHybrid);
+    const auto& m = ctl.model();
+    const auto& cfg = ctl.config();
+    const ConsistentState c = consistent_state(m, ctl.plane(), s);
+    TickInput<double> in;
+    in.q = c.q;
+    in.dq = c.dq;
+    in.qd = c.q + s.velocity(0.02);
+    in.dqd = c.dq + s.velocity(0.2);
+    in.ddqd = c.ddqd;
+    in.wrench_desired = c.fd;
+    in.wrench_measured = c.fd;
+    in.wrench_measured(2) += s.uniform(-3.0, 3.0);
+    const TickOutput<double> out = ctl.tick(in);
+    if (out.status != Status::kOk) continue;  // damped or clamped: not the plain law
+    const auto t = update_control_terms(m, in.q, in.dq, m.gravity);
+    const auto pinv = damped_pinv<double, 4>(t.J, cfg.pinv);
+    const Vec4d u = cfg.kv.cwiseProduct(in.dqd - in.dq) + cfg.kp.cwiseProduct(in.qd - in.q);
+    const Vec4d a = in.ddqd + omega_mj_times<double, 4>(t.J, pinv.pinv, omega_mo(ctl.plane().frames), u);
+    const Vec4d z = cfg.period_s * (t.J.transpose() * (in.wrench_desired - in.wrench_measured));
+    const Vec4d tau = t.H * a + t.C + t.J.transpose() * in.wrench_desired +
+                      omega_fj_times<double, 4>(t.J, pinv.pinv, omega_fo(ctl.plane().frames), cfg.ki.cwiseProduct(z));
+    EXPECT_LT((out.tau - tau).norm(), 1e-9 * (1.0 + tau.norm())) << "Eq. 37, tick 1";
+    EXPECT_LT((ctl.force_integral() - z).norm(), 1e-15);
+    EXPECT_GT((tau - (t.H * in.ddqd + t.C + t.J.transpose() * in.wrench_desired)).norm(), 1e-3)  // not Eq. 32
+        << "the errors must matter";
+    // The second tick carries the integral.
+    const TickOutput<double> out2 = ctl.tick(in);
+    const Vec4d z2 = 2.0 * z;
+    const Vec4d tau2 = t.H * a + t.C + t.J.transpose() * in.wrench_desired +
+                       omega_fj_times<double, 4>(t.J, pinv.pinv, omega_fo(ctl.plane().frames), cfg.ki.cwiseProduct(z2));
+    if (out2.status == Status::kOk) {
+      EXPECT_LT((out2.tau - tau2).norm(), 1e-9 * (1.0 + tau2.norm())) << "Eq. 37, tick 2";
+    }
+    ++checked;
+  }
+  EXPECT_GT(checked, 150);
+  // Ki = 0: no integral, no clamping reported, however long the force error lasts.
+  HybridController<double> ctl(make_wam4_model<double>());
+  auto cfg = HybridConfig<double>::wam4_default();
+  cfg.ki.setZero();
+  ASSERT_EQ(ctl.configure(cfg), Status::kOk);
+  ASSERT_EQ(ctl.set_plane_contact(Vec3<double>(0, 0, 1), Vec3<double>(0, 0, -0.2)), Status::kOk);
+  StateSampler s2(372);
+  const ConsistentState c = consistent_state(ctl.model(), ctl.plane(), s2);
+  TickInput<double> in;
+  in.q = in.qd = c.q;
+  in.dq = in.dqd = c.dq;
+  in.ddqd = c.ddqd;
+  in.wrench_desired = c.fd;
+  in.wrench_measured = c.fd * 0.5;
+  for (int i = 0; i < 100; ++i) {
+    const TickOutput<double> o = ctl.tick(in);
+    EXPECT_FALSE(has(o.status, Status::kIntegratorClamped)) << "tick " << i << ": " << status_name(o.status);
+  }
+  EXPECT_TRUE(ctl.force_integral().isZero());
 }
 
 // The converse: a force plan outside 𝒩j (here a tangential desired force) is not achieved, so

@@ -557,12 +557,12 @@ TEST(CtrlApp, RealTimePacingMeasuresPeriodsAndJitter) {
   EXPECT_EQ(r.period_us.n, r.counters.ticks - 1);
   EXPECT_EQ(r.jitter_us.n, r.counters.ticks - 1);
   EXPECT_EQ(r.late_us.n, r.counters.ticks);
-  EXPECT_LE(r.period_us.min, r.period_us.p50);
-  EXPECT_LE(r.period_us.p50, r.period_us.p99);
-  EXPECT_LE(r.period_us.p99, r.period_us.max);
-  // The schedule is absolute: the periods average to 2 ms unless the run was re-anchored.
+  // The schedule is absolute (a late tick is followed by shorter periods), so the median period
+  // is the rate's even on a loaded machine unless the run was re-anchored: within 500 µs of
+  // 2 ms tells 500 Hz from 1 kHz or 250 Hz. Missed deadlines are counted, not required to be 0:
+  // these machines are shared (the figures are measurements, printed below).
   if (r.overruns == 0) {
-    EXPECT_NEAR(r.period_us.p50, 2000.0, 1000.0);
+    EXPECT_NEAR(r.period_us.p50, 2000.0, 500.0);
   }
   std::printf("[ measured ] 500 Hz paced over the in-memory bus: period p50 %.1f us p99 %.1f us max %.1f us, "
               "work p50 %.1f us, %ld missed deadlines\n",

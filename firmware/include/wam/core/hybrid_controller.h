@@ -276,6 +276,10 @@ TickOutput<S> HybridController<S>::tick(const TickInput<S>& in) {
       // Force integral: candidate ∫ Jᵀ (f̂cd − f̂c) dt, clamped so |Ki ∫| ≤ limit (anti-windup).
       VecQ z = force_integral_ + cfg_.period_s * (m.J.transpose() * (in.wrench_desired - in.wrench_measured));
       for (int i = 0; i < Q; ++i) {
+        if (!(cfg_.ki(i) > S(0))) {  // Ki = 0 switches this joint's integral off: nothing to hold or clamp
+          z(i) = S(0);
+          continue;
+        }
         const S bound = integral_bound_(i);
         if (z(i) > bound) { z(i) = bound; out.status |= Status::kIntegratorClamped; }
         if (z(i) < -bound) { z(i) = -bound; out.status |= Status::kIntegratorClamped; }
