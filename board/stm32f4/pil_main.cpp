@@ -42,7 +42,10 @@ LinkUart g_link(s::at<s::UsartRegs>(s::kUsart1Base));
 class LinkStream final : public wam::can::ByteStream {
  public:
   bool write_all(const char* d, std::size_t n) override { return g_link.write_all(d, n); }
-  bool read(char& ch) override { return g_link.read(ch); }
+  bool read(char& ch) override {
+    g_link.poll_rx();
+    return g_link.read(ch);
+  }
   std::uint32_t now_us() override { return shell::now_us(); }
 };
 
@@ -92,7 +95,11 @@ int wam::board::image_main() {
   rcc.APB2ENR = rcc.APB2ENR | s::rcc::APB2ENR_USART1EN.mask();
   s::alternate_function(s::at<s::GpioRegs>(s::kGpioABase), 9, s::gpio::kAfUsart);   // USART1_TX
   s::alternate_function(s::at<s::GpioRegs>(s::kGpioABase), 10, s::gpio::kAfUsart);  // USART1_RX
-  g_link.init(b.clock.pclk2_hz, kLinkBaud, true);  // USART1 is on APB2
+  // USART1 is on APB2. Its receiver is polled, not interrupt-driven: QEMU holds the host's next
+  // byte until DR is read (nothing is lost), and so no byte's interrupt lands inside the tick's
+  // measured parts (with interrupts, their entry and exit cost ~20 instructions a byte there,
+  // by when the host's bytes happened to arrive). A serial link on silicon needs the interrupt.
+  g_link.init(b.clock.pclk2_hz, kLinkBaud, true, /*rx_interrupt=*/false);
   s::nvic_enable(s::at<s::NvicRegs>(s::kNvicBase), s::irq::kUsart1, 1);
   shell::say("wam-fw: bus: SLCAN on USART1, lockstep; reply timeout ", shell::dec(kReplyTimeoutUs / 1000u), " ms\n");
   static LinkStream stream;

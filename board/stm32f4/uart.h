@@ -47,13 +47,13 @@ class Uart {
   // after each byte; QEMU's model keeps it set, so one interrupt empties the ring).
   explicit Uart(UsartRegs& u, std::uint32_t burst = kTx) : u_(u), burst_(burst) {}
 
-  void init(std::uint32_t pclk_hz, std::uint32_t baud, bool receive) {
+  void init(std::uint32_t pclk_hz, std::uint32_t baud, bool receive, bool rx_interrupt = true) {
     u_.CR1 = 0u;
     u_.BRR = usart_brr(pclk_hz, baud);
     u_.CR2 = 0u;
     u_.CR3 = 0u;
     std::uint32_t cr1 = usart::CR1_UE.mask() | usart::CR1_TE.mask();
-    if (receive) cr1 |= usart::CR1_RE.mask() | usart::CR1_RXNEIE.mask();
+    if (receive) cr1 |= usart::CR1_RE.mask() | (rx_interrupt ? usart::CR1_RXNEIE.mask() : 0u);
     u_.CR1 = cr1;
   }
 
@@ -90,6 +90,25 @@ class Uart {
     ch = static_cast<char>(rx_[t & (kRx - 1)]);
     rx_tail_ = t + 1u;
     return true;
+  }
+
+  // Receiving without the RX interrupt (init(..., receive, rx_interrupt = false)): moves the
+  // byte waiting in DR, if any, into the RX ring. For a link whose far end waits for DR to be
+  // read (QEMU's model holds the host's next byte until then), so that no interrupt lands in
+  // the middle of the application's work.
+  void poll_rx() {
+    const std::uint32_t sr = u_.SR;
+    if ((sr & (usart::SR_RXNE.mask() | usart::SR_ORE.mask())) == 0u) return;
+    const auto byte = static_cast<std::uint8_t>(u_.DR & 0xFFu);
+    if ((sr & usart::SR_ORE.mask()) != 0u) ++counters_.rx_overruns;
+    if ((sr & usart::SR_RXNE.mask()) == 0u) return;
+    const std::uint32_t h = rx_head_;
+    if (h - rx_tail_ >= kRx) {
+      ++counters_.rx_dropped;
+      return;
+    }
+    rx_[h & (kRx - 1)] = byte;
+    rx_head_ = h + 1u;
   }
 
   // The USART's interrupt handler's body.

@@ -653,6 +653,25 @@ TEST(Uart, ReceivedBytesQueueInTheRingAndOverrunsAreCounted) {
   EXPECT_EQ(got, "01234567");
 }
 
+TEST(Uart, APolledReceiverTakesBytesWithoutItsInterrupt) {
+  UartRig r;
+  r.uart.init(42000000u, 115200u, true, /*rx_interrupt=*/false);
+  EXPECT_EQ(r.u.CR1 & s::usart::CR1_RXNEIE.mask(), 0u);
+  EXPECT_NE(r.u.CR1 & s::usart::CR1_RE.mask(), 0u);
+  char ch = 0;
+  r.uart.poll_rx();  // nothing there
+  EXPECT_FALSE(r.uart.read(ch));
+  r.u.SR = s::usart::SR_RXNE.mask();
+  r.u.DR = 'p';
+  r.uart.poll_rx();
+  ASSERT_TRUE(r.uart.read(ch));
+  EXPECT_EQ(ch, 'p');
+  r.u.SR = s::usart::SR_ORE.mask();
+  r.uart.poll_rx();
+  EXPECT_EQ(r.uart.counters().rx_overruns, 1u);
+  EXPECT_FALSE(r.uart.read(ch));
+}
+
 TEST(Uart, DrainPolledSendsWithInterruptsOffAndGivesUpOnAStuckUart) {
   UartRig r;
   r.uart.init(42000000u, 115200u, false);
