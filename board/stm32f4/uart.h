@@ -96,38 +96,11 @@ class Uart {
   // byte waiting in DR, if any, into the RX ring. For a link whose far end waits for DR to be
   // read (QEMU's model holds the host's next byte until then), so that no interrupt lands in
   // the middle of the application's work.
-  void poll_rx() {
-    const std::uint32_t sr = u_.SR;
-    if ((sr & (usart::SR_RXNE.mask() | usart::SR_ORE.mask())) == 0u) return;
-    const auto byte = static_cast<std::uint8_t>(u_.DR & 0xFFu);
-    if ((sr & usart::SR_ORE.mask()) != 0u) ++counters_.rx_overruns;
-    if ((sr & usart::SR_RXNE.mask()) == 0u) return;
-    const std::uint32_t h = rx_head_;
-    if (h - rx_tail_ >= kRx) {
-      ++counters_.rx_dropped;
-      return;
-    }
-    rx_[h & (kRx - 1)] = byte;
-    rx_head_ = h + 1u;
-  }
+  void poll_rx() { take_rx(u_.SR); }
 
   // The USART's interrupt handler's body.
   void on_irq() {
-    const std::uint32_t sr = u_.SR;
-    if ((sr & (usart::SR_RXNE.mask() | usart::SR_ORE.mask())) != 0u) {
-      const auto byte = static_cast<std::uint8_t>(u_.DR & 0xFFu);  // clears RXNE (and ORE, after the SR read)
-      if ((sr & usart::SR_ORE.mask()) != 0u) ++counters_.rx_overruns;
-      if ((sr & usart::SR_RXNE.mask()) != 0u) {
-        const std::uint32_t h = rx_head_;
-        if (h - rx_tail_ >= kRx) {
-          ++counters_.rx_dropped;
-        } else {
-          rx_[h & (kRx - 1)] = byte;
-          std::atomic_signal_fence(std::memory_order_release);
-          rx_head_ = h + 1u;
-        }
-      }
-    }
+    take_rx(u_.SR);
     if ((u_.CR1 & usart::CR1_TXEIE.mask()) != 0u) {
       std::uint32_t t = tx_tail_;
       for (std::uint32_t i = 0; i < burst_ && t != tx_head_ && (u_.SR & usart::SR_TXE.mask()) != 0u; ++i) {
@@ -157,6 +130,23 @@ class Uart {
   const UartCounters& counters() const { return counters_; }
 
  private:
+  // The byte in DR (given SR as just read), if any, into the RX ring: the interrupt's and
+  // poll_rx()'s one receive path. An overrun is counted; a full ring drops the byte, counted.
+  void take_rx(std::uint32_t sr) {
+    if ((sr & (usart::SR_RXNE.mask() | usart::SR_ORE.mask())) == 0u) return;
+    const auto byte = static_cast<std::uint8_t>(u_.DR & 0xFFu);  // clears RXNE (and ORE, after the SR read)
+    if ((sr & usart::SR_ORE.mask()) != 0u) ++counters_.rx_overruns;
+    if ((sr & usart::SR_RXNE.mask()) == 0u) return;
+    const std::uint32_t h = rx_head_;
+    if (h - rx_tail_ >= kRx) {
+      ++counters_.rx_dropped;
+      return;
+    }
+    rx_[h & (kRx - 1)] = byte;
+    std::atomic_signal_fence(std::memory_order_release);
+    rx_head_ = h + 1u;
+  }
+
   // Starts the transmitter from the application's side: TXEIE off (from then on the interrupt
   // does not touch the TX ring), the bytes DR takes now (one on silicon, where TXE clears while a
   // byte shifts out; all of them in QEMU, whose transmitter is instantaneous and whose 7.2 model

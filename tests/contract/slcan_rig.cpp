@@ -19,6 +19,7 @@
 #include <string>
 #include <thread>
 
+#include "slcan_peer.h"
 #include "transport_contract.h"
 #include "wam/can/slcan.h"
 #include "wam/sim/slcan_port.h"
@@ -64,15 +65,7 @@ class SlcanRig {
     clock_gettime(CLOCK_MONOTONIC, &t0);
     for (;;) {
       while (rx_pos_ < rx_len_) {
-        if (!reader_.feed(rx_[rx_pos_++])) continue;
-        CanFrame g;
-        const can::SlcanLine k = can::slcan_decode(reader_.line(), reader_.length(), g);
-        EXPECT_EQ(k, can::SlcanLine::kFrame) << "the transport wrote a line that is not a frame: '"
-                                             << std::string(reader_.line(), reader_.length()) << "'";
-        if (k == can::SlcanLine::kFrame) {
-          f = g;
-          return true;
-        }
+        if (lines_.feed(rx_[rx_pos_++], f)) return true;
       }
       timespec now{};
       clock_gettime(CLOCK_MONOTONIC, &now);
@@ -116,7 +109,7 @@ class SlcanRig {
   std::unique_ptr<sim::SlcanPort> dut_;
   int peer_fd_ = -1;
   bool stalled_ = false;
-  can::SlcanLineReader reader_;
+  SlcanPeerLines lines_;
   char rx_[4096] = {};
   std::size_t rx_len_ = 0, rx_pos_ = 0;
   LaterThread later_;

@@ -15,6 +15,7 @@
 #include <string>
 #include <thread>
 
+#include "slcan_peer.h"
 #include "transport_contract.h"
 #include "wam/can/slcan.h"
 #include "wam/can/slcan_stream.h"
@@ -85,15 +86,7 @@ class SlcanStreamRig {
     for (;;) {
       char ch = 0;
       while (stream_.take(ch)) {
-        if (!reader_.feed(ch)) continue;
-        CanFrame g;
-        const can::SlcanLine k = can::slcan_decode(reader_.line(), reader_.length(), g);
-        EXPECT_EQ(k, can::SlcanLine::kFrame) << "the transport wrote a line that is not a frame: '"
-                                             << std::string(reader_.line(), reader_.length()) << "'";
-        if (k == can::SlcanLine::kFrame) {
-          f = g;
-          return true;
-        }
+        if (lines_.feed(ch, f)) return true;
       }
       if (std::chrono::steady_clock::now() >= end) return false;
       std::this_thread::sleep_for(std::chrono::microseconds(200));
@@ -112,7 +105,7 @@ class SlcanStreamRig {
   LockedStream stream_;
   can::SlcanStream dut_{stream_};
   bool stalled_ = false;
-  can::SlcanLineReader reader_;
+  SlcanPeerLines lines_;
   LaterThread later_;
 };
 
