@@ -541,6 +541,10 @@ TEST(CtrlApp, RealTimePacingMeasuresPeriodsAndJitter) {
   o.realtime = true;
   o.rate_hz = 500.0;
   o.max_late_periods = 100000;  // this test measures the pacing; the late stop has its own test
+  // The in-memory server answers inside the master's receive (its idle hook), so its plant step
+  // is inside the reply window; under ASan on a shared machine that step has taken more than the
+  // 800 us default (CI: one tick held). The window has its own tests; here it is wide.
+  o.master.reply_timeout_us = 50000;
   CtrlResult r;
   run_ctrl(l.rec, o, nullptr, nullptr, &r);
   ASSERT_TRUE(r.started);
