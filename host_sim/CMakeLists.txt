@@ -41,7 +41,7 @@ target_link_libraries(wam_sim PUBLIC wam_host_io wam_ctrl)
 wam_warnings(wam_sim)
 # Eigen's eigen-solver (cond(H) in the metrics) trips GCC 12's maybe-uninitialized after
 # inlining, a false positive (see tests/CMakeLists.txt).
-set_source_files_properties(src/experiment.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+set_source_files_properties(src/experiment.cpp PROPERTIES COMPILE_OPTIONS $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
 
 add_executable(wam-sim src/main.cpp)
 target_link_libraries(wam-sim PRIVATE wam::sim)

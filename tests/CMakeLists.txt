@@ -20,7 +20,7 @@ function(wam_test name)
   # GCC 12 reports Eigen's JacobiSVD/eigen-solver results as maybe-uninitialized after inlining
   # (a false positive: compute() writes them). Tests use those solvers as references; the core
   # keeps the warning and silences it only at the one line it fires (joint_contact.h).
-  target_compile_options(${name} PRIVATE -Wno-maybe-uninitialized)
+  target_compile_options(${name} PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
   # gtest_discover_tests would keep only the first of several LABELS; set them after discovery
   # from an include file that ctest reads after the discovered list (TEST_LIST) is defined.
   gtest_discover_tests(${name} TEST_LIST ${name}_TESTS DISCOVERY_TIMEOUT 60)
@@ -54,7 +54,7 @@ if(WAM_BUILD_TESTS)
   target_compile_definitions(test_no_alloc PRIVATE EIGEN_RUNTIME_NO_MALLOC)
   # Its replacement operator new/delete are malloc/free on purpose; GCC 12 at -O1 (the asan
   # preset) inlines them and then calls the pairing "mismatched".
-  target_compile_options(test_no_alloc PRIVATE -Wno-mismatched-new-delete)
+  target_compile_options(test_no_alloc PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-mismatched-new-delete>)
   target_link_options(test_no_alloc PRIVATE
     -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc -Wl,--wrap=free
     -Wl,--wrap=aligned_alloc -Wl,--wrap=posix_memalign)

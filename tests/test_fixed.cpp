@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <random>
 
 #include "wam/core/fixed.h"
@@ -83,7 +84,7 @@ TEST(Fixed, StaticCastAndEigenCastRoundLikeFromDouble) {
   using Q = Fixed<16>;
   // Through the double constructor, not the int one: 2.75 must not truncate to 2.
   EXPECT_EQ(static_cast<Q>(2.75).raw(), Q::from_double(2.75).raw());
-  EXPECT_EQ(static_cast<Q>(-0.3f).raw(), Q::from_double(static_cast<double>(-0.3f)).raw());
+  EXPECT_EQ(static_cast<Q>(static_cast<double>(-0.3f)).raw(), Q::from_double(static_cast<double>(-0.3f)).raw());
   EXPECT_DOUBLE_EQ(static_cast<double>(Q::from_raw(98304)), 1.5);
   Eigen::Vector3d v(0.1, -2.6, 100.0);
   const Eigen::Matrix<Q, 3, 1> x = v.cast<Q>();
@@ -98,8 +99,8 @@ TEST(Fixed, SaturatesAtBothEndsAndCountsIt) {
   EXPECT_EQ(Q::from_double(40000.0), Q::max());
   EXPECT_EQ(Q::from_double(-40000.0), Q::lowest());
   EXPECT_EQ(Q::from_double(1e300), Q::max());
-  EXPECT_EQ(Q::from_double(-INFINITY), Q::lowest());
-  EXPECT_EQ(Q::from_double(NAN).raw(), 0);
+  EXPECT_EQ(Q::from_double(-std::numeric_limits<double>::infinity()), Q::lowest());
+  EXPECT_EQ(Q::from_double(std::numeric_limits<double>::quiet_NaN()).raw(), 0);
   EXPECT_EQ(FixedStatus::saturations, 5u);
   FixedStatus::reset();
   EXPECT_EQ(Q::from_double(Q::max().to_double()), Q::max());        // the largest value itself: no saturation

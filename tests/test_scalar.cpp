@@ -23,7 +23,7 @@ SincosError sweep(double lo, double hi, int n) {
     wam::sincos_float(x, s, c);
     const double es = std::fabs(static_cast<double>(s) - std::sin(static_cast<double>(x)));
     const double ec = std::fabs(static_cast<double>(c) - std::cos(static_cast<double>(x)));
-    if (es > e.sin_err || ec > e.cos_err) e.worst_x = x;
+    if (es > e.sin_err || ec > e.cos_err) e.worst_x = static_cast<double>(x);
     e.sin_err = std::max(e.sin_err, es);
     e.cos_err = std::max(e.cos_err, ec);
   }

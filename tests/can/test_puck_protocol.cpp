@@ -847,7 +847,7 @@ TEST(PuckUnits, FloatTorqueRoundingMatchesDoubleRoundingOfTheSameProduct) {
   for (int i = 0; i < 20000; ++i) xs.push_back(any(rng));
   for (float x : xs) {
     const auto r = cf.motor_torque_to_puck(Vec<float, 4>::Constant(x));
-    const double d = x;
+    const double d = static_cast<double>(x);
     const int want = d >= 8191.5 ? 8191 : d <= -8191.5 ? -8191 : static_cast<int>(d >= 0 ? d + 0.5 : d - 0.5);
     ASSERT_EQ(r.units[0], want) << x;
     EXPECT_EQ(r.saturated != 0, std::fabs(d) >= 8191.5) << x;

@@ -34,7 +34,7 @@ target_link_libraries(test_socketcan PRIVATE wam::sim)
 add_executable(test_socketcan_vcan test_socketcan_vcan.cpp)
 target_link_libraries(test_socketcan_vcan PRIVATE wam::sim GTest::gtest_main)
 wam_warnings(test_socketcan_vcan)
-target_compile_options(test_socketcan_vcan PRIVATE -Wno-maybe-uninitialized)
+target_compile_options(test_socketcan_vcan PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
 target_include_directories(test_socketcan_vcan PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 add_test(NAME socketcan_vcan COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_vcan.sh $<TARGET_FILE:test_socketcan_vcan>
   ${PROJECT_SOURCE_DIR}/scripts/vm-run)

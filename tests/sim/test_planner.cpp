@@ -10,6 +10,7 @@
 #include <Eigen/LU>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <string>
 #include <thread>
 #include <vector>
@@ -397,7 +398,7 @@ std::vector<BadSpec> bad_specs() {
   s.path_width_m = std::nan("");
   out.push_back({"NaN width", s, "finite"});
   s = TaskSpec::paper_default();
-  s.force_mean_n = INFINITY;
+  s.force_mean_n = std::numeric_limits<double>::infinity();
   out.push_back({"infinite force", s, "finite"});
   s = TaskSpec::paper_default();
   s.duration_s = -1.0;

@@ -70,6 +70,12 @@ constexpr std::uint32_t kSelftestFaultMask =
     static_cast<std::uint32_t>(Status::kJacobianSingular) | static_cast<std::uint32_t>(Status::kZeroContactNormal) |
     static_cast<std::uint32_t>(Status::kBadConfig) | static_cast<std::uint32_t>(Status::kNumericalFault);
 
+// A golden vector's float as the core's scalar (through double, as sc() takes it: exact).
+template <typename S>
+constexpr S golden(float v) noexcept {
+  return sc<S>(static_cast<double>(v));
+}
+
 // Runs every vector through `ctl` (configured here from the set: wam4_default gains, the set's
 // period and plane). `timer()` returns a free-running count; `elapsed(a, b)` the ticks from a
 // to b (the target passes SysTick, which counts down; the host a clock).
@@ -77,26 +83,26 @@ template <typename S, typename Timer, typename Elapsed>
 SelftestReport run_selftest(HybridController<S>& ctl, const GoldenSet& set, Timer&& timer, Elapsed&& elapsed) {
   SelftestReport r;
   HybridConfig<S> hc = HybridConfig<S>::wam4_default();
-  hc.period_s = sc<S>(set.period_s);
+  hc.period_s = golden<S>(set.period_s);
   if (ctl.configure(hc) != Status::kOk) return r;
-  const Vec3<S> n(sc<S>(set.plane_normal[0]), sc<S>(set.plane_normal[1]),
-                  sc<S>(set.plane_normal[2]));
-  const Vec3<S> p(sc<S>(set.plane_point[0]), sc<S>(set.plane_point[1]),
-                  sc<S>(set.plane_point[2]));
+  const Vec3<S> n(golden<S>(set.plane_normal[0]), golden<S>(set.plane_normal[1]),
+                  golden<S>(set.plane_normal[2]));
+  const Vec3<S> p(golden<S>(set.plane_point[0]), golden<S>(set.plane_point[1]),
+                  golden<S>(set.plane_point[2]));
   if (ctl.set_plane_contact(n, p) != Status::kOk) return r;
   for (int k = 0; k < set.count; ++k) {
     const GoldenVector& g = set.vectors[k];
     TickInput<S> in;
     for (int i = 0; i < 4; ++i) {
-      in.q(i) = sc<S>(g.q[i]);
-      in.dq(i) = sc<S>(g.dq[i]);
-      in.qd(i) = sc<S>(g.qd[i]);
-      in.dqd(i) = sc<S>(g.dqd[i]);
-      in.ddqd(i) = sc<S>(g.ddqd[i]);
+      in.q(i) = golden<S>(g.q[i]);
+      in.dq(i) = golden<S>(g.dq[i]);
+      in.qd(i) = golden<S>(g.qd[i]);
+      in.dqd(i) = golden<S>(g.dqd[i]);
+      in.ddqd(i) = golden<S>(g.ddqd[i]);
     }
     for (int i = 0; i < 6; ++i) {
-      in.wrench_measured(i) = sc<S>(g.wrench_measured[i]);
-      in.wrench_desired(i) = sc<S>(g.wrench_desired[i]);
+      in.wrench_measured(i) = golden<S>(g.wrench_measured[i]);
+      in.wrench_desired(i) = golden<S>(g.wrench_desired[i]);
     }
     ctl.reset_integral();
     const auto t0 = timer();
