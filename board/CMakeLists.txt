@@ -23,7 +23,7 @@ function(wam_board board ld)
 endfunction()
 
 # The STM32F405 (netduinoplus2 in QEMU): every core's tick probe and the Cortex-M4F images.
-wam_board(stm32f4 stm32f4/stm32f405.ld stm32f4/startup.cpp stm32f4/clock.cpp stm32f4/bxcan.cpp)
+wam_board(stm32f4 stm32f4/stm32f405.ld stm32f4/startup.cpp stm32f4/clock.cpp stm32f4/bxcan.cpp stm32f4/fail_safe.cpp)
 
 set(WAM_GOLDEN_HEADER "" CACHE FILEPATH "golden_vectors.h from wam-golden (host build)")
 # wam_image(<name> [BOARD <board>] SOURCES ...): an ELF for the board (default stm32f4) with its
@@ -194,6 +194,9 @@ set_tests_properties(firmware_qemu PROPERTIES LABELS "mcu;qemu;firmware" TIMEOUT
 # board). The application's control tick (ContactApp<float>::control_tick: reference, master
 # tick, core, phase checks) is held to 4 KiB of stack and to no software double (no __aeabi_d*
 # reachable from it: the M4F's FPU is single precision; the plan's double work is at init).
+# The fault path runs on the fault handlers' own stack (common/cortex_m_rt.h: 1 KiB): from
+# wam_board_fault through the emergency sender it must fit.
+set(WAM_FAULT_STACK_BYTES 1024)
 set(_wam_app_stack_args
   --root "ContactApp<float>::control_tick" --budget "ContactApp<float>::control_tick=4096"
   --forbid "ContactApp<float>::control_tick=^__aeabi_d|^(sin|cos|sqrt|atan2|acos|remainder|exp)$"
@@ -203,9 +206,20 @@ set(_wam_app_stack_args
 wam_image_checks(wam_fw FLASH_BUDGET ${WAM_APP_FLASH_BUDGET} RAM_BUDGET ${WAM_APP_RAM_BUDGET} STACK_ARGS ${_wam_app_stack_args}
   --root TIM2_IRQHandler --root CAN1_RX0_IRQHandler --root CAN1_SCE_IRQHandler
   --indirect "WamBusMaster<float>::=BxCan::(send|receive)\\("
-  --indirect "ContactApp<float>::=BxCan::(send|receive)\\(|Tim2Ticks::wait_next|BoardClock::"
+  --indirect "ContactApp<float>::=BxCan::(send|receive)\\(|Tim2Ticks::wait_next|BoardClock::|BoardFailSafe::"
   --indirect "WamBusMaster<float>::=BoardClock::cycles"
-  --indirect "BxCan::=now_us\\(" --indirect "init_clock=" --indirect "BxCan::(init|on_rx0_irq|recover)=")
+  --indirect "BxCan::=now_us\\(" --indirect "init_clock=" --indirect "BxCan::(init|on_rx0_irq|recover)="
+  --indirect "run_app=BxCan::send\\("
+  --root wam_board_fault --budget "wam_board_fault=${WAM_FAULT_STACK_BYTES}" --indirect "fault_stop=bxcan_stop"
+  --indirect "emergency_stop=" --indirect "iwdg_start=")
+
+# The fault probe: the application images' shell and fault path, faulting on purpose once per
+# start (stm32f4/fault_probe_main.cpp). In QEMU each fault must send the stop frames, leave its
+# record, reset, and be reported by the next start (tests/mcu/fault_qemu.sh).
+wam_image(fault_probe SOURCES stm32f4/fault_probe_main.cpp stm32f4/app_shell.cpp)
+add_test(NAME fault_qemu COMMAND ${PROJECT_SOURCE_DIR}/tests/mcu/fault_qemu.sh
+         ${PROJECT_SOURCE_DIR}/scripts/run-qemu $<TARGET_FILE:fault_probe> ${CMAKE_CURRENT_BINARY_DIR}/fault_qemu)
+set_tests_properties(fault_qemu PROPERTIES LABELS "mcu;qemu;safety" TIMEOUT 150)
 
 # The processor-in-the-loop image: wam_fw's application and shell with the bus as SLCAN on
 # USART1 and lockstep pacing (stm32f4/pil_main.cpp). scripts/pil runs it in QEMU against
@@ -214,9 +228,12 @@ wam_image(wam_pil SOURCES stm32f4/pil_main.cpp stm32f4/app_shell.cpp)
 wam_image_checks(wam_pil FLASH_BUDGET ${WAM_APP_FLASH_BUDGET} RAM_BUDGET ${WAM_APP_RAM_BUDGET} STACK_ARGS ${_wam_app_stack_args}
   --root USART1_IRQHandler
   --indirect "WamBusMaster<float>::=SlcanStream::(send|receive)\\("
-  --indirect "ContactApp<float>::=SlcanStream::(send|receive)\\(|Lockstep::wait_next|IcountClock::"
+  --indirect "ContactApp<float>::=SlcanStream::(send|receive)\\(|Lockstep::wait_next|IcountClock::|BoardFailSafe::"
   --indirect "WamBusMaster<float>::=IcountClock::cycles"
-  --indirect "SlcanStream::=LinkStream::" --indirect "init_clock=")
+  --indirect "SlcanStream::=LinkStream::" --indirect "init_clock="
+  --indirect "run_app=SlcanStream::send\\("
+  --root wam_board_fault --budget "wam_board_fault=${WAM_FAULT_STACK_BYTES}" --indirect "fault_stop=image_main\\(\\)::"
+  --indirect "iwdg_start=")
 
 # Processor in the loop (scripts/pil): wam_pil in QEMU (-icount) drives the virtual WAM of the
 # host build's wam-sim over the SLCAN link through the whole task, then is compared with the

@@ -11,6 +11,19 @@ constexpr std::uintptr_t kScbHfsr = 0xE000ED2Cu;  // hard fault status
 
 namespace wam::board {
 
+const char* fault_kind_name(int kind) {
+  switch (kind) {
+    case kFaultNmi: return "NMI";
+    case kFaultHard: return "HardFault";
+    case kFaultMemManage: return "MemManage";
+    case kFaultBus: return "BusFault";
+    case kFaultUsage: return "UsageFault";
+    case kFaultUnexpectedIrq: return "unexpected interrupt";
+    case kFaultHeap: return "heap allocation";
+    default: return "fault";
+  }
+}
+
 void fault(const char* name, int status) {
   char b[24];
   semihost_write("fault: ");
@@ -27,20 +40,53 @@ void fault(const char* name, int status) {
 
 extern "C" {
 
-void NMI_Handler() { wam::board::fault("NMI", 10); }
-void HardFault_Handler() { wam::board::fault("HardFault", 11); }
-void MemManage_Handler() { wam::board::fault("MemManage", 12); }
-void BusFault_Handler() { wam::board::fault("BusFault", 13); }
-void UsageFault_Handler() { wam::board::fault("UsageFault", 14); }
-void Default_Handler() { wam::board::fault("unexpected interrupt", 15); }
-void SVC_Handler() __attribute__((weak, alias("Default_Handler")));
-void DebugMon_Handler() __attribute__((weak, alias("Default_Handler")));
-void PendSV_Handler() __attribute__((weak, alias("Default_Handler")));
-void SysTick_Handler() __attribute__((weak, alias("Default_Handler")));
+alignas(8) std::uint8_t wam_fault_stack[kFaultStackBytes];
+
+__attribute__((weak)) void wam_board_fault(int kind, const std::uint32_t*) {
+  wam::board::fault(wam::board::fault_kind_name(kind), kind);
+}
+
+}  // extern "C"
+
+// Each handler: r1 = the stacked frame (MSP or PSP, as EXC_RETURN bit 2 says), sp = the top of
+// the fault stack, r0 = the kind, then wam_board_fault (which does not return). ARMv6-M
+// instructions only, so the Cortex-M0+ build assembles the same entry.
+#define WAM_FAULT_ENTRY(handler, kind)                                                     \
+  extern "C" __attribute__((naked)) void handler() {                                       \
+    asm volatile(                                                                          \
+        "movs r2, #4\n"                                                                    \
+        "mov r3, lr\n"                                                                     \
+        "tst r3, r2\n"                                                                     \
+        "bne 1f\n"                                                                         \
+        "mrs r1, msp\n"                                                                    \
+        "b 2f\n"                                                                           \
+        "1: mrs r1, psp\n"                                                                 \
+        "2: ldr r2, =wam_fault_stack + %c1\n"                                              \
+        "mov sp, r2\n"                                                                     \
+        "movs r0, #%c0\n"                                                                   \
+        "ldr r3, =wam_board_fault\n"                                                       \
+        "bx r3\n"                                                                          \
+        ".ltorg\n" ::"i"(kind),                                                            \
+        "i"(kFaultStackBytes));                                                \
+  }
+
+WAM_FAULT_ENTRY(NMI_Handler, wam::board::kFaultNmi)
+WAM_FAULT_ENTRY(HardFault_Handler, wam::board::kFaultHard)
+WAM_FAULT_ENTRY(MemManage_Handler, wam::board::kFaultMemManage)
+WAM_FAULT_ENTRY(BusFault_Handler, wam::board::kFaultBus)
+WAM_FAULT_ENTRY(UsageFault_Handler, wam::board::kFaultUsage)
+WAM_FAULT_ENTRY(Default_Handler, wam::board::kFaultUnexpectedIrq)
+
+extern "C" {
+
+void SVC_Handler() __attribute__((weak, alias("Default_Handler"), nothrow));
+void DebugMon_Handler() __attribute__((weak, alias("Default_Handler"), nothrow));
+void PendSV_Handler() __attribute__((weak, alias("Default_Handler"), nothrow));
+void SysTick_Handler() __attribute__((weak, alias("Default_Handler"), nothrow));
 
 // No heap in an image: malloc, free and the C++ allocation operators are wrapped to this trap
 // (-Wl,--wrap=malloc ...), so any allocation that slips in stops the program loudly.
-[[noreturn]] void wam_heap_trap() { wam::board::fault("heap allocation", 16); }
+void wam_heap_trap() { wam_board_fault(wam::board::kFaultHeap, nullptr); }
 void* __wrap_malloc(std::size_t) { wam_heap_trap(); }
 void* __wrap_calloc(std::size_t, std::size_t) { wam_heap_trap(); }
 void* __wrap_realloc(void*, std::size_t) { wam_heap_trap(); }

@@ -3,11 +3,17 @@
 // startup.cpp adds only what is its own: the peripheral interrupt vectors and Reset_Handler,
 // which calls start_image().
 //
-// Faults do not hang: each handler reports over semihosting which fault it was and ends the
-// program with a status (in QEMU, a self-test then fails at once instead of timing out; on a
-// board the semihosting call itself faults into the lock-up state, which a watchdog resets).
-// Exit statuses: NMI 10, HardFault 11, MemManage 12, BusFault 13, UsageFault 14, an unexpected
-// interrupt 15, a heap allocation 16.
+// Faults do not hang. Each handler switches to a stack of its own (wam_fault_stack: the fault
+// may be a stack overflow) and calls wam_board_fault() with the fault's kind and the stacked
+// frame. An image decides what that does:
+//   - the self-test and probe images (run under QEMU with semihosting) use the default here:
+//     "fault: NAME CFSR=… HFSR=…" over semihosting, then exit with the kind as the status, so a
+//     self-test fails at once instead of timing out;
+//   - the STM32F405 application images (stm32f4/app_shell.cpp) define their own, which needs no
+//     debugger: zero torque and IDLE straight into the bxCAN mailboxes, the reason in a RAM
+//     record that survives the reset, then a reset (stm32f4/fail_safe.h).
+// Kinds (and exit statuses): NMI 10, HardFault 11, MemManage 12, BusFault 13, UsageFault 14, an
+// unexpected interrupt 15, a heap allocation 16.
 #pragma once
 
 #include <cstdint>
@@ -35,13 +41,33 @@ void SVC_Handler();
 void DebugMon_Handler();
 void PendSV_Handler();
 void SysTick_Handler();
+// Called by every fault handler on the fault stack: `kind` (FaultKind), `frame` the stacked
+// r0-r3, r12, lr, pc, xPSR of what was interrupted (null for the heap trap, which is a call).
+// Weak: the default reports over semihosting (see the header); an image may define its own.
+[[noreturn]] void wam_board_fault(int kind, const std::uint32_t* frame);
+[[noreturn]] void wam_heap_trap();
+// The fault handlers' stack (the main stack may be what overflowed).
+inline constexpr unsigned kFaultStackBytes = 1024;
+extern std::uint8_t wam_fault_stack[];
 }
 
 namespace wam::board {
 
 using Handler = void (*)();
 
-// Reports "fault: NAME CFSR=… HFSR=…" over semihosting and exits with `status`.
+enum FaultKind : int {
+  kFaultNmi = 10,
+  kFaultHard = 11,
+  kFaultMemManage = 12,
+  kFaultBus = 13,
+  kFaultUsage = 14,
+  kFaultUnexpectedIrq = 15,
+  kFaultHeap = 16,
+};
+const char* fault_kind_name(int kind);
+
+// Reports "fault: NAME CFSR=… HFSR=…" over semihosting and exits with `status` (the default
+// wam_board_fault()).
 [[noreturn]] void fault(const char* name, int status);
 
 // The ARMv7-M architectural part of a vector table (ARMv7-M ARM B1.5.2): the initial stack

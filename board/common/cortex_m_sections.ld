@@ -43,7 +43,21 @@ SECTIONS
     _ebss = .;
   } > RAM
 
-  ASSERT(_ebss + _min_stack <= _estack, "RAM: .data + .bss leave less than _min_stack for the stack")
+  /* Not zeroed at reset, not loaded: what a fault handler saves for the next start
+     (stm32f4/fail_safe.h: the reset record) survives the reset it asks for. */
+  .noinit (NOLOAD) :
+  {
+    . = ALIGN(4);
+    *(.noinit .noinit.*)
+    . = ALIGN(4);
+  } > RAM
+
+  /* The stack's guard: 1 KiB at the bottom of the stack, which the MPU makes inaccessible on
+     boards that enable it (a stack overflow then faults there instead of corrupting .bss). */
+  _stack_guard = ALIGN(ADDR(.noinit) + SIZEOF(.noinit), 1024);
+  _stack_guard_size = 1024;
+
+  ASSERT(_stack_guard + _stack_guard_size + _min_stack <= _estack, "RAM: .data + .bss + .noinit + the guard leave less than _min_stack for the stack")
 
   /DISCARD/ : { *(.note.GNU-stack) *(.gnu_debuglink) }
 }

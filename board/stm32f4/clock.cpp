@@ -51,6 +51,9 @@ ClockReport init_clock(RccRegs& rcc, FlashRegs& flash, const ClockConfig& c, std
   poll();
   if (!wait_for(rcc.CFGR, rcc::CFGR_SWS.mask(), rcc::CFGR_SWS.value(rcc::kSwPll), max_polls, poll))
     return fall_back(rcc, ClockStep::kSwitchNotConfirmed);
+  // 5. The clock security system: if the crystal stops now, the part switches to the HSI and
+  // raises the NMI (fail_safe.h: zero torque, IDLE, a reset into the dead-crystal start).
+  rcc.CR = rcc.CR | rcc::CR_CSSON.mask();
   ClockReport r;
   r.step = ClockStep::kDone;
   r.sysclk_hz = c.sysclk_hz();

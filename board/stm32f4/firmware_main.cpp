@@ -2,8 +2,9 @@
 // wam-ctrl runs on the host) on the STM32F405, through the bxCAN driver, paced by TIM2. This
 // file is its shell: the bus and the pacing; the rest every STM32F405 image shares (app_shell.h).
 //
-//   1. Clock tree to 168 MHz from the 8 MHz crystal (clock.h); on a dead crystal it stays on
-//      the 16 MHz HSI and says so. The console: USART2, PA2 (TX, the log) and PA3 (RX,
+//   1. Clock tree to 168 MHz from the 8 MHz crystal (clock.h), with the clock security system
+//      on; on a dead crystal it stays on the 16 MHz HSI, says so, and never starts CAN (3.).
+//      The cause of the last reset (the RCC flags and the fault record) goes on the console. The console: USART2, PA2 (TX, the log) and PA3 (RX,
 //      commands), 115200 8N1, interrupt-driven both ways (a full log ring drops, counted).
 //   2. The DWT cycle counter, to time each control tick's parts on silicon (tick_profile.h).
 //   3. CAN1 on PB8 (RX) / PB9 (TX), 1 Mbit/s (21 tq, sample point 76.2 % at 42 MHz).
@@ -65,7 +66,13 @@ extern "C" void CAN1_SCE_IRQHandler() { g_can.on_sce_irq(); }
 int wam::board::image_main() {
   // 1-2. Clock, console, cycle counter.
   const shell::BringUp b = shell::bring_up("the WAM-4 hybrid motion/force controller (Shen & Hueper 2005) on an STM32F405");
-  // 3. CAN1.
+  // 3. CAN1, only from the crystal: 1 Mbit/s from the HSI (±1 % over temperature, datasheet
+  // DS8626 table 33) is outside what a resynchronisation jump of 1/8 bit absorbs between two
+  // edges ten bits apart (about ±0.6 %), so the node could corrupt the pucks' frames. No frame
+  // at all, then: the pucks stay as they are (IDLE at their power-up, or stopped by the safety
+  // module's heartbeat when the host falls silent).
+  if (b.clock.step != s::ClockStep::kDone)
+    shell::safe_state("CAN1: not started: ", "the core is not on the crystal, and CAN at 1 Mbit/s needs it; no frame is sent");
   auto& rcc = s::at<s::RccRegs>(s::kRccBase);
   rcc.APB1ENR = rcc.APB1ENR | s::rcc::APB1ENR_CAN1EN.mask() | s::rcc::APB1ENR_TIM2EN.mask();
   s::alternate_function(s::at<s::GpioRegs>(s::kGpioBBase), 8, s::gpio::kAfCan);  // CAN1_RX

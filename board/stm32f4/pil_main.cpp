@@ -102,6 +102,10 @@ int wam::board::image_main() {
   g_link.init(b.clock.pclk2_hz, kLinkBaud, true, /*rx_interrupt=*/false);
   s::nvic_enable(s::at<s::NvicRegs>(s::kNvicBase), s::irq::kUsart1, 1);
   shell::say("wam-fw: bus: SLCAN on USART1, lockstep; reply timeout ", shell::dec(kReplyTimeoutUs / 1000u), " ms\n");
+  // A fault's stop frames go where this image's bus is: SLCAN lines on USART1, polled.
+  shell::set_emergency_sender([](const wam::app::StopFrames& f, bool) {
+    return shell::polled_slcan_stop(s::at<s::UsartRegs>(s::kUsart1Base), f);
+  });
   static LinkStream stream;
   static wam::can::SlcanStream bus(stream);
   static Lockstep ticks;

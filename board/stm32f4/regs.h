@@ -34,6 +34,7 @@ constexpr std::uintptr_t kUsart3Base = 0x40004800u;
 constexpr std::uintptr_t kUart4Base = 0x40004C00u;
 constexpr std::uintptr_t kCan1Base = 0x40006400u;
 constexpr std::uintptr_t kCan2Base = 0x40006800u;
+constexpr std::uintptr_t kIwdgBase = 0x40003000u;
 constexpr std::uintptr_t kPwrBase = 0x40007000u;
 constexpr std::uintptr_t kUsart1Base = 0x40011000u;
 constexpr std::uintptr_t kUsart6Base = 0x40011400u;
@@ -47,6 +48,7 @@ constexpr std::uintptr_t kDwtBase = 0xE0001000u;
 constexpr std::uintptr_t kSysTickBase = 0xE000E010u;
 constexpr std::uintptr_t kNvicBase = 0xE000E100u;   // ISER0
 constexpr std::uintptr_t kScbBase = 0xE000ED00u;    // CPUID
+constexpr std::uintptr_t kMpuBase = 0xE000ED90u;    // MPU_TYPE
 constexpr std::uintptr_t kCoreDebugBase = 0xE000EDF0u;  // DHCSR
 
 // ---- RCC (RM0090 §7.3) -----------------------------------------------------------------------
@@ -72,6 +74,12 @@ constexpr Field PLLCFGR_PLLM{0, 6}, PLLCFGR_PLLN{6, 9}, PLLCFGR_PLLP{16, 2}, PLL
                 PLLCFGR_PLLQ{24, 4};
 constexpr Field CFGR_SW{0, 2}, CFGR_SWS{2, 2}, CFGR_HPRE{4, 4}, CFGR_PPRE1{10, 3}, CFGR_PPRE2{13, 3};
 constexpr std::uint32_t kSwHsi = 0u, kSwHse = 1u, kSwPll = 2u;
+// CIR: the clock security system's flag (CSSF, read only) and its clear bit (CSSC, write 1).
+constexpr Field CIR_CSSF = bit(7), CIR_CSSC = bit(23);
+// CSR: the reset flags (set by the reset that happened, kept until RMVF clears them all).
+constexpr Field CSR_LSION = bit(0), CSR_LSIRDY = bit(1), CSR_RMVF = bit(24), CSR_BORRSTF = bit(25),
+                CSR_PINRSTF = bit(26), CSR_PORRSTF = bit(27), CSR_SFTRSTF = bit(28), CSR_IWDGRSTF = bit(29),
+                CSR_WWDGRSTF = bit(30), CSR_LPWRRSTF = bit(31);
 constexpr Field AHB1ENR_GPIOAEN = bit(0), AHB1ENR_GPIOBEN = bit(1), AHB1ENR_GPIOCEN = bit(2),
                 AHB1ENR_GPIODEN = bit(3);
 constexpr Field APB1ENR_TIM2EN = bit(0), APB1ENR_TIM3EN = bit(1), APB1ENR_USART2EN = bit(17),
@@ -95,6 +103,16 @@ struct PwrRegs {
 namespace pwr {
 constexpr Field CR_VOS = bit(14);  // F405/F407: one bit, scale 1 when set (reset value)
 }
+
+// ---- Independent watchdog (RM0090 §21.4): clocked by the LSI (17-47 kHz, datasheet DS8626
+// table 38), once started it cannot be stopped but by a reset.
+struct IwdgRegs {
+  Reg KR, PR, RLR, SR;
+};
+namespace iwdg {
+constexpr std::uint32_t kKeyStart = 0xCCCCu, kKeyUnlock = 0x5555u, kKeyFeed = 0xAAAAu;
+constexpr Field PR_PR{0, 3}, RLR_RL{0, 12}, SR_PVU = bit(0), SR_RVU = bit(1);
+}  // namespace iwdg
 
 // ---- GPIO (RM0090 §8.4) ---------------------------------------------------------------------
 struct GpioRegs {
@@ -188,7 +206,26 @@ struct ScbRegs {
 static_assert(offsetof(ScbRegs, SHCSR) == 0x24 && offsetof(ScbRegs, CPACR) == 0x88);
 namespace scb {
 constexpr Field CPACR_CP10{20, 2}, CPACR_CP11{22, 2};
+// AIRCR: writes need the key in VECTKEY; SYSRESETREQ asks for a system reset.
+constexpr Field AIRCR_SYSRESETREQ = bit(2), AIRCR_VECTKEY{16, 16};
+constexpr std::uint32_t kAircrKey = 0x05FAu;
+constexpr Field CCR_DIV_0_TRP = bit(4);
+constexpr Field SHCSR_MEMFAULTENA = bit(16), SHCSR_BUSFAULTENA = bit(17), SHCSR_USGFAULTENA = bit(18);
+// CFSR: MemManage (bits 0-7), BusFault (8-15), UsageFault (16-31) status.
+constexpr Field CFSR_MSTKERR = bit(4), CFSR_MMARVALID = bit(7), CFSR_STKERR = bit(12), CFSR_BFARVALID = bit(15),
+                CFSR_UNDEFINSTR = bit(16), CFSR_DIVBYZERO = bit(25);
+constexpr Field HFSR_FORCED = bit(30);
 }
+// The ARMv7-M MPU (B3.5): region number, base and attributes, with its aliases unused.
+struct MpuRegs {
+  Reg TYPE, CTRL, RNR, RBAR, RASR;
+};
+static_assert(offsetof(MpuRegs, RASR) == 0x10);
+namespace mpu {
+constexpr Field CTRL_ENABLE = bit(0), CTRL_HFNMIENA = bit(1), CTRL_PRIVDEFENA = bit(2);
+constexpr Field RASR_ENABLE = bit(0), RASR_SIZE{1, 5}, RASR_AP{24, 3}, RASR_XN = bit(28);
+constexpr Field TYPE_DREGION{8, 8};
+}  // namespace mpu
 struct SysTickRegs {
   Reg CSR, RVR, CVR, CALIB;
 };

@@ -3,6 +3,7 @@
 #include <cctype>
 #include <fstream>
 
+#include "wam/app/timing_report.h"
 #include "wam/can/puck_protocol.h"
 
 namespace wam::sim {
@@ -87,7 +88,12 @@ std::unique_ptr<ReplayTransport> ReplayTransport::open(const std::string& path, 
 ReplayTransport::ReplayTransport(std::vector<can::CanFrame> log) : log_(std::move(log)) { queue_replies(); }
 
 void ReplayTransport::queue_replies() {
-  while (cursor_ < log_.size() && !from_master(log_[cursor_])) due_.push_back(log_[cursor_++]);
+  for (; cursor_ < log_.size(); ++cursor_) {
+    const can::CanFrame& f = log_[cursor_];
+    if (!from_master(f)) due_.push_back(f);
+    else if (app::ResetReport r; app::decode_reset_report(f, r)) continue;  // the board shell's own (not GET STAT to node 29)
+    else break;
+  }
 }
 
 can::CanStatus ReplayTransport::send(const can::CanFrame& frame) {

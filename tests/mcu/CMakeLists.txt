@@ -12,7 +12,8 @@ add_custom_target(golden_vectors DEPENDS ${_golden})
 
 # The board code (register definitions against RM0090, clock, bxCAN, timer, UART) on the host.
 wam_test(test_board LABELS mcu board SOURCES test_board.cpp
-  ${PROJECT_SOURCE_DIR}/board/stm32f4/bxcan.cpp ${PROJECT_SOURCE_DIR}/board/stm32f4/clock.cpp)
+  ${PROJECT_SOURCE_DIR}/board/stm32f4/bxcan.cpp ${PROJECT_SOURCE_DIR}/board/stm32f4/clock.cpp
+  ${PROJECT_SOURCE_DIR}/board/stm32f4/fail_safe.cpp)
 target_include_directories(test_board PRIVATE ${PROJECT_SOURCE_DIR})
 
 wam_test(test_selftest LABELS core mcu float)

@@ -4,7 +4,10 @@
 // test_board.cpp and the transport contract (tests/contract/bxcan_rig.cpp).
 //
 // What it models: INAK follows INRQ (leaving needs the bus), SLAK follows SLEEP; a mailbox with
-// TXRQ is sent (recorded in `sent`, TME set again) unless the bus is stalled, several pending
+// TXRQ is sent (recorded in `sent`, TME set again) unless the bus is stalled; TSR as the part
+// has it (a write is seen as a write at the next step: RQCPx written 1 clears RQCPx, TXOKx,
+// ALSTx and TERRx; ABRQx aborts mailbox x if it is still pending; TME is set for every mailbox
+// without a request), several pending
 // mailboxes in the order the hardware would pick (MCR.TXFP: request order, else the identifier
 // with the highest priority first, ties to the lower mailbox, §32.7.1); FIFO 0 shows the oldest
 // of the frames queued for reception (FMP = how many, at most 3). With `apply_filters`, deliver()
@@ -29,11 +32,12 @@ struct BxCanModel {
   bool apply_filters = false;        // deliver() honours the filter banks (off: every frame)
   std::deque<can::CanFrame> incoming;  // FIFO 0 and the bus behind it, oldest first
   std::vector<can::CanFrame> sent;     // what went onto the bus, in order
+  int aborted = 0;                     // pending mailboxes aborted through TSR.ABRQx
 
   BxCanModel() {
     regs.MCR = 0x00010002u;  // reset values (RM0090 §32.9.2)
     regs.MSR = 0x00000C02u;
-    regs.TSR = 0x1C000000u;
+    regs.TSR = tsr_;
   }
   static void poll(void* p) { static_cast<BxCanModel*>(p)->step(); }
   board::stm32f4::PollHook hook() { return board::stm32f4::PollHook{&BxCanModel::poll, this}; }
@@ -73,10 +77,21 @@ struct BxCanModel {
     if (regs.MCR & b::MCR_INRQ.mask()) msr |= b::MSR_INAK.mask();
     else if (bus) msr &= ~b::MSR_INAK.mask();
     regs.MSR = msr;
-    std::uint32_t tsr = regs.TSR;
+    std::uint32_t tsr = tsr_;
+    const std::uint32_t written = regs.TSR;
+    if (written != tsr_) {  // the firmware wrote TSR since the last step: rc_w1 and abort bits
+      for (int m = 0; m < 3; ++m) {
+        if (written & b::tsr_rqcp(m)) tsr &= ~(0xFu << (8 * m));  // RQCP, TXOK, ALST, TERR
+        if ((written & (b::TSR_ABRQ0.mask() << (8 * m))) && (regs.tx[m].TIR & b::TIR_TXRQ.mask())) {
+          regs.tx[m].TIR = regs.tx[m].TIR & ~b::TIR_TXRQ.mask();
+          ++aborted;
+        }
+      }
+    }
     for (int m = 0; m < 3; ++m) {
       if ((regs.tx[m].TIR & b::TIR_TXRQ.mask()) == 0u) {
         request_seq_[m] = 0;
+        tsr |= b::tsr_tme(m);
         continue;
       }
       tsr &= ~b::tsr_tme(m);
@@ -93,7 +108,8 @@ struct BxCanModel {
     }
     int code = 0;  // the lowest empty mailbox
     while (code < 3 && (tsr & b::tsr_tme(code)) == 0u) ++code;
-    regs.TSR = (tsr & ~b::TSR_CODE.mask()) | b::TSR_CODE.value(static_cast<std::uint32_t>(code % 3));
+    tsr_ = (tsr & ~b::TSR_CODE.mask()) | b::TSR_CODE.value(static_cast<std::uint32_t>(code % 3));
+    regs.TSR = tsr_;
     std::uint32_t rf = regs.RF0R;
     if (rf & b::RFR_RFOM.mask()) {
       if (!incoming.empty()) incoming.pop_front();
@@ -133,6 +149,7 @@ struct BxCanModel {
     return best;
   }
 
+  std::uint32_t tsr_ = 0x1C000000u;  // TSR as the model last set it (reset value)
   std::uint32_t request_seq_[3] = {0, 0, 0};
   std::uint32_t next_seq_ = 0;
 };

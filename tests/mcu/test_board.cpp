@@ -12,6 +12,7 @@
 
 #include "board/stm32f4/bxcan.h"
 #include "board/stm32f4/clock.h"
+#include "board/stm32f4/fail_safe.h"
 #include "board/stm32f4/periph.h"
 #include "board/stm32f4/regs.h"
 #include "board/stm32f4/uart.h"
@@ -260,6 +261,7 @@ TEST(Clock, ProgramsThePllFor168MHz) {
   EXPECT_EQ(s::rcc::CFGR_PPRE1.get(m.rcc.CFGR), table_value("RCC.CFGR.PPRE.DIV4"));
   EXPECT_EQ(s::rcc::CFGR_PPRE2.get(m.rcc.CFGR), table_value("RCC.CFGR.PPRE.DIV2"));
   EXPECT_EQ(s::rcc::CFGR_HPRE.get(m.rcc.CFGR), table_value("RCC.CFGR.HPRE.DIV1"));
+  EXPECT_NE(m.rcc.CR & s::rcc::CR_CSSON.mask(), 0u);  // the clock security system watches the crystal
 }
 
 TEST(Clock, EachMissingResponseIsReportedAndFallsBackToHsi) {
@@ -271,6 +273,7 @@ TEST(Clock, EachMissingResponseIsReportedAndFallsBackToHsi) {
     EXPECT_EQ(r.sysclk_hz, 16000000u);
     EXPECT_EQ(s::rcc::CFGR_SW.get(rcc.CFGR), s::rcc::kSwHsi);
     EXPECT_EQ(rcc.CR & s::rcc::CR_HSEON.mask(), 0u);  // the crystal is switched off again
+    EXPECT_EQ(rcc.CR & s::rcc::CR_CSSON.mask(), 0u);  // and not watched
   }
   RccModel no_pll;
   no_pll.pll = false;
@@ -686,6 +689,271 @@ TEST(Uart, DrainPolledSendsWithInterruptsOffAndGivesUpOnAStuckUart) {
   r.uart.drain_polled(10);
   EXPECT_EQ(r.uart.counters().polled_drops, 3u);
   EXPECT_EQ(r.uart.tx_pending(), 0u);
+}
+
+// ---- The fail-safe: watchdog, stop frames, reset record, MPU guard (fail_safe.h) -------------
+
+TEST(FailSafe, TheWatchdogTimeoutHoldsOverTheLsiRange) {
+  EXPECT_EQ(s::kIwdgSetup.pr, 0u);  // divider 4: 8 kHz counts at 32 kHz
+  EXPECT_EQ(s::kIwdgSetup.rlr, 160u);
+  EXPECT_EQ(s::kIwdgSetup.timeout_us(s::kLsiTypHz), 20000u);
+  EXPECT_EQ(s::kIwdgSetup.timeout_us(s::kLsiMaxHz), 13617u);  // the fastest LSI: still > 10 ms
+  EXPECT_EQ(s::kIwdgSetup.timeout_us(s::kLsiMinHz), 37647u);  // the slowest: < 50 ms
+  // Longer timeouts take a larger prescaler; the longest saturates at divider 256, reload 4095.
+  const s::IwdgSetup two_s = s::iwdg_setup(2000000u);
+  EXPECT_EQ(two_s.divider(), 16u);
+  EXPECT_EQ(two_s.rlr, 4000u);
+  const s::IwdgSetup huge = s::iwdg_setup(100000000u);
+  EXPECT_EQ(huge.pr, 6u);
+  EXPECT_EQ(huge.rlr, 0xFFFu);
+}
+
+struct IwdgModel {
+  s::IwdgRegs w{};
+  int polls = 0, busy_polls = 2;
+  std::uint32_t kr_at_wait = 0, pr_at_wait = 0, rlr_at_wait = 0;
+  static void poll(void* p) {
+    auto* m = static_cast<IwdgModel*>(p);
+    if (m->polls++ == 0) {
+      m->kr_at_wait = m->w.KR;
+      m->pr_at_wait = m->w.PR;
+      m->rlr_at_wait = m->w.RLR;
+    }
+    m->w.SR = m->polls < m->busy_polls ? (s::iwdg::SR_PVU.mask() | s::iwdg::SR_RVU.mask()) : 0u;
+  }
+  s::PollHook hook() { return s::PollHook{&IwdgModel::poll, this}; }
+};
+
+TEST(FailSafe, TheWatchdogStartsUnlockedThenFeedsAndABusyUpdateIsReported) {
+  IwdgModel m;
+  EXPECT_TRUE(s::iwdg_start(m.w, s::kIwdgSetup, 100, m.hook()));
+  EXPECT_EQ(m.kr_at_wait, s::iwdg::kKeyUnlock);  // PR and RLR written while unlocked
+  EXPECT_EQ(m.pr_at_wait, 0u);
+  EXPECT_EQ(m.rlr_at_wait, 160u);
+  EXPECT_EQ(m.w.KR, s::iwdg::kKeyFeed);  // the first feed, which also locks them again
+  IwdgModel stuck;
+  stuck.busy_polls = 1000000;
+  EXPECT_FALSE(s::iwdg_start(stuck.w, s::kIwdgSetup, 100, stuck.hook()));
+  EXPECT_EQ(stuck.polls, 100);  // bounded
+  EXPECT_EQ(stuck.w.KR, s::iwdg::kKeyFeed);
+  s::iwdg_feed(m.w);
+  EXPECT_EQ(m.w.KR, 0xAAAAu);
+}
+
+struct StopRig {
+  BxCanModel m;
+  s::RccRegs rcc{};
+  s::BxCan can{m.regs, fake_clock, m.hook()};
+  StopRig() {
+    rcc.APB1ENR = s::rcc::APB1ENR_CAN1EN.mask();
+    EXPECT_EQ(can.init(polled()), s::CanInit::kOk);
+  }
+  s::StopSend stop(std::uint32_t retime = 0, std::uint32_t polls = 100) {
+    return s::emergency_stop(m.regs, rcc, s::default_stop_frames(), retime, polls, m.hook());
+  }
+};
+
+TEST(FailSafe, TheStopFramesAreTheWamsZeroTorqueThenIdle) {
+  const wam::app::StopFrames f = s::default_stop_frames();
+  EXPECT_EQ(f.zero_torque.id, 0x401);
+  EXPECT_EQ(f.zero_torque.dlc, 8);
+  EXPECT_EQ(f.zero_torque.data[0], 0x80 | 42);  // T, firmware 175 and later
+  for (int i = 1; i < 8; ++i) EXPECT_EQ(f.zero_torque.data[static_cast<std::size_t>(i)], 0);
+  EXPECT_EQ(f.idle.id, 0x404);
+  EXPECT_EQ(f.idle.data[0], 0x80 | 8);  // SET MODE
+  EXPECT_EQ(f.idle.data[2], 0);         // IDLE
+}
+
+TEST(FailSafe, AnEmergencyStopAbortsWhatWasPendingAndSendsZeroTorqueThenIdle) {
+  StopRig r;
+  r.m.tx_stalls = true;  // the tick's torque is still waiting for the bus when the fault comes
+  wam::can::CanFrame torque = wam::can::encode_packed_torques({100, -200, 300, -400}).value;
+  ASSERT_EQ(r.can.send(torque), wam::can::CanStatus::kOk);
+  r.m.step();
+  ASSERT_TRUE(r.m.sent.empty());
+  r.m.tx_stalls = false;
+  EXPECT_EQ(r.stop(), s::StopSend::kSent);
+  EXPECT_EQ(r.m.aborted, 1);
+  const wam::app::StopFrames f = s::default_stop_frames();
+  ASSERT_EQ(r.m.sent.size(), 2u);  // the torque never went out
+  EXPECT_EQ(r.m.sent[0], f.zero_torque);
+  EXPECT_EQ(r.m.sent[1], f.idle);
+}
+
+TEST(FailSafe, AnEmergencyStopNeverWaitsUnbounded) {
+  {  // CAN1 not clocked (a fault before the driver ran): nothing is touched
+    StopRig r;
+    r.rcc.APB1ENR = 0;
+    EXPECT_EQ(r.stop(), s::StopSend::kNoController);
+    EXPECT_TRUE(r.m.sent.empty());
+  }
+  {  // still in initialisation mode
+    BxCanModel m;
+    s::RccRegs rcc{};
+    rcc.APB1ENR = s::rcc::APB1ENR_CAN1EN.mask();
+    m.regs.MCR = s::bxcan::MCR_INRQ.mask();
+    m.step();
+    EXPECT_EQ(s::emergency_stop(m.regs, rcc, s::default_stop_frames(), 0, 100, m.hook()), s::StopSend::kNoController);
+    EXPECT_TRUE(m.sent.empty());
+  }
+  {  // nobody acknowledges (no pucks, no transceiver): written, reported, bounded
+    StopRig r;
+    r.m.tx_stalls = true;
+    EXPECT_EQ(r.stop(0, 50), s::StopSend::kNotAcknowledged);
+    EXPECT_TRUE(r.m.sent.empty());
+  }
+  {  // QEMU: no bxCAN at all (every register 0): initialisation never acknowledged
+    s::CanRegs none{};
+    s::RccRegs rcc{};
+    rcc.APB1ENR = s::rcc::APB1ENR_CAN1EN.mask();
+    EXPECT_EQ(s::emergency_stop(none, rcc, s::default_stop_frames(), 4000000u, 50), s::StopSend::kNoController);
+  }
+}
+
+TEST(FailSafe, AfterTheCrystalDiesTheStopFramesGoOutAtTheHsisBitTiming) {
+  StopRig r;
+  ASSERT_EQ(r.m.regs.BTR, s::kCan1MbitAt42MHz.btr());
+  // SYSCLK on the HSI, APB1 still divided by 4: 4 MHz, 4 quanta per bit.
+  EXPECT_EQ(r.stop(4000000u), s::StopSend::kSent);
+  const s::CanBitTiming t = s::can_bit_timing(4000000u, 1000000u);
+  ASSERT_TRUE(t.valid);
+  EXPECT_EQ(t.quanta(), 4u);
+  EXPECT_EQ(r.m.regs.BTR, t.btr());
+  EXPECT_EQ(r.m.sent.size(), 2u);
+}
+
+TEST(FailSafe, TheRecordSurvivesAsWrittenAndATamperedOneIsNotBelieved) {
+  s::ResetRecord rec{};
+  EXPECT_FALSE(s::record_valid(rec));
+  EXPECT_EQ(s::record_count(rec), 0u);
+  const std::uint32_t frame[8] = {1, 2, 3, 4, 12, 0x08001235u, 0x08004560u, 0x01000000u};
+  s::FaultInfo f;
+  f.reason = wam::app::StopReason::kBusFault;
+  f.cfsr = 0x8200u;
+  f.bfar = 0x60000000u;
+  f.ipsr = 5;
+  f.frame = frame;
+  s::write_record(rec, f, s::StopSend::kSent);
+  ASSERT_TRUE(s::record_valid(rec));
+  EXPECT_EQ(rec.reason, static_cast<std::uint32_t>(wam::app::StopReason::kBusFault));
+  EXPECT_EQ(rec.pc, 0x08004560u);
+  EXPECT_EQ(rec.lr, 0x08001235u);
+  EXPECT_EQ(rec.xpsr, 0x01000000u);
+  EXPECT_EQ(rec.bfar, 0x60000000u);
+  EXPECT_EQ(rec.records, 1u);
+  s::ResetRecord bad = rec;
+  bad.pc ^= 1u;  // one bit of RAM that did not hold
+  EXPECT_FALSE(s::record_valid(bad));
+  EXPECT_EQ(s::record_count(bad), 0u);
+  // The next start takes it (flags read, then cleared); a second start finds only the count,
+  // and the next fault counts on: a reset loop shows.
+  s::RccRegs rcc{};
+  rcc.CSR = s::rcc::CSR_SFTRSTF.mask() | s::rcc::CSR_PINRSTF.mask();
+  const s::ResetCause c = s::take_reset_cause(rcc, rec);
+  EXPECT_TRUE(c.has_record);
+  EXPECT_EQ(c.record.pc, 0x08004560u);
+  EXPECT_EQ(c.csr, s::rcc::CSR_SFTRSTF.mask() | s::rcc::CSR_PINRSTF.mask());
+  EXPECT_NE(rcc.CSR & s::rcc::CSR_RMVF.mask(), 0u);
+  EXPECT_TRUE(c.abnormal());
+  EXPECT_FALSE(s::take_reset_cause(rcc, rec).has_record);
+  EXPECT_EQ(s::record_count(rec), 1u);
+  f.frame = nullptr;  // unreadable (a stacking error): no pc
+  s::write_record(rec, f, s::StopSend::kNoController);
+  EXPECT_EQ(rec.records, 2u);
+  EXPECT_EQ(rec.pc, 0u);
+  const wam::app::ResetReport rep = s::take_reset_cause(rcc, rec).report();
+  EXPECT_EQ(rep.reason, static_cast<std::uint8_t>(wam::app::StopReason::kBusFault));
+  EXPECT_EQ(rep.stop, static_cast<std::uint8_t>(s::StopSend::kNoController));
+  EXPECT_EQ(rep.records, 2u);
+}
+
+TEST(FailSafe, ResetCausesAreNamedAndOnlyACleanStartIsNormal) {
+  s::ResetCause power_on;
+  power_on.csr = s::rcc::CSR_PORRSTF.mask() | s::rcc::CSR_PINRSTF.mask() | s::rcc::CSR_BORRSTF.mask();
+  EXPECT_FALSE(power_on.abnormal());
+  EXPECT_STREQ(s::reset_flag_name(power_on.csr, 0), "power-on");
+  EXPECT_STREQ(s::reset_flag_name(power_on.csr, 1), "reset pin");
+  EXPECT_STREQ(s::reset_flag_name(power_on.csr, 2), "brown-out");
+  EXPECT_EQ(s::reset_flag_name(power_on.csr, 3), nullptr);
+  EXPECT_EQ(s::reset_flag_name(0u, 0), nullptr);  // QEMU: no flag at all
+  s::ResetCause dog;
+  dog.csr = s::rcc::CSR_IWDGRSTF.mask() | s::rcc::CSR_PINRSTF.mask();
+  EXPECT_TRUE(dog.abnormal());
+  EXPECT_STREQ(s::reset_flag_name(dog.csr, 0), "independent watchdog");
+  EXPECT_EQ(dog.report().flags, static_cast<std::uint8_t>(dog.csr >> 24));
+  EXPECT_EQ(dog.report().reason, 0u);
+  // The report frame round-trips; what it cannot mean is refused.
+  wam::app::ResetReport in;
+  in.flags = 0x24;
+  in.reason = static_cast<std::uint8_t>(wam::app::StopReason::kStackOverflow);
+  in.pc = 0x0800ABCDu;
+  in.stop = 1;
+  in.records = 3;
+  const wam::can::CanFrame fr = wam::app::encode_reset_report(in);
+  EXPECT_EQ(fr.id, 0x01D);
+  wam::app::ResetReport out;
+  ASSERT_TRUE(wam::app::decode_reset_report(fr, out));
+  EXPECT_EQ(out.pc, in.pc);
+  EXPECT_EQ(out.reason, in.reason);
+  EXPECT_EQ(out.records, 3u);
+  wam::can::CanFrame bad = fr;
+  bad.data[1] = wam::app::kStopReasonCount;
+  EXPECT_FALSE(wam::app::decode_reset_report(bad, out));
+  bad = fr;
+  bad.dlc = 7;
+  EXPECT_FALSE(wam::app::decode_reset_report(bad, out));
+}
+
+TEST(FailSafe, EachHandlerNamesItsReason) {
+  using R = wam::app::StopReason;
+  namespace b = s::scb;
+  const std::uint32_t guard = 0x20002C00u, size = 1024u;
+  EXPECT_EQ(s::fault_reason(10, 0, false, 0, guard, size), R::kNmi);
+  EXPECT_EQ(s::fault_reason(10, 0, true, 0, guard, size), R::kClockFailure);
+  EXPECT_EQ(s::fault_reason(11, 0, false, 0, guard, size), R::kHardFault);
+  EXPECT_EQ(s::fault_reason(12, b::CFSR_MSTKERR.mask(), false, 0, guard, size), R::kStackOverflow);
+  EXPECT_EQ(s::fault_reason(12, b::CFSR_MMARVALID.mask(), false, guard + 8u, guard, size), R::kStackOverflow);
+  EXPECT_EQ(s::fault_reason(12, b::CFSR_MMARVALID.mask(), false, guard + size, guard, size), R::kMemManage);
+  EXPECT_EQ(s::fault_reason(12, 0, false, guard + 8u, guard, size), R::kMemManage);  // MMFAR not valid
+  EXPECT_EQ(s::fault_reason(13, 0, false, 0, guard, size), R::kBusFault);
+  EXPECT_EQ(s::fault_reason(14, b::CFSR_DIVBYZERO.mask(), false, 0, guard, size), R::kUsageFault);
+  EXPECT_EQ(s::fault_reason(15, 0, false, 0, guard, size), R::kUnexpectedIrq);
+  EXPECT_EQ(s::fault_reason(16, 0, false, 0, guard, size), R::kHeap);
+  // The stacked frame is read only where it can be.
+  const std::uint32_t lo = s::kRamBase, hi = s::kRamEnd;
+  EXPECT_TRUE(s::frame_readable(0x2001FF00u, 0, guard, size, lo, hi));
+  EXPECT_FALSE(s::frame_readable(0, 0, guard, size, lo, hi));
+  EXPECT_FALSE(s::frame_readable(0x2001FF02u, 0, guard, size, lo, hi));  // misaligned
+  EXPECT_FALSE(s::frame_readable(0x2001FF00u, b::CFSR_MSTKERR.mask(), guard, size, lo, hi));
+  EXPECT_FALSE(s::frame_readable(0x2001FF00u, b::CFSR_STKERR.mask(), guard, size, lo, hi));
+  EXPECT_FALSE(s::frame_readable(guard + 16u, 0, guard, size, lo, hi));      // in the guard
+  EXPECT_FALSE(s::frame_readable(guard - 16u, 0, guard, size, lo, hi));      // runs into it
+  EXPECT_TRUE(s::frame_readable(guard - 32u, 0, guard, size, lo, hi));
+  EXPECT_FALSE(s::frame_readable(hi - 16u, 0, guard, size, lo, hi));          // past the RAM's end
+  EXPECT_FALSE(s::frame_readable(0x08000000u, 0, guard, size, lo, hi));       // not RAM
+}
+
+TEST(FailSafe, TheFaultSystemGuardsTheStackWithTheMpu) {
+  s::ScbRegs scb{};
+  s::MpuRegs mpu{};
+  mpu.TYPE = s::mpu::TYPE_DREGION.value(8);  // the Cortex-M4's 8 regions
+  const std::uint32_t guard = 0x20002C00u;
+  ASSERT_TRUE(s::enable_fault_system(scb, mpu, guard, 10));
+  EXPECT_EQ(mpu.RNR, 0u);
+  EXPECT_EQ(mpu.RBAR, guard);
+  EXPECT_EQ(mpu.RASR, s::mpu::RASR_XN.mask() | s::mpu::RASR_SIZE.value(9) | s::mpu::RASR_ENABLE.mask());  // AP 0: no access
+  EXPECT_EQ(mpu.CTRL, s::mpu::CTRL_PRIVDEFENA.mask() | s::mpu::CTRL_ENABLE.mask());  // HFNMIENA off
+  EXPECT_EQ(scb.SHCSR, s::scb::SHCSR_MEMFAULTENA.mask() | s::scb::SHCSR_BUSFAULTENA.mask() |
+                           s::scb::SHCSR_USGFAULTENA.mask());
+  EXPECT_EQ(scb.CCR, s::scb::CCR_DIV_0_TRP.mask());
+  s::ScbRegs scb2{};
+  s::MpuRegs mpu2{};
+  mpu2.TYPE = s::mpu::TYPE_DREGION.value(8);
+  EXPECT_FALSE(s::enable_fault_system(scb2, mpu2, guard + 0x100u, 10));  // not aligned to its size
+  EXPECT_EQ(mpu2.CTRL, 0u);
+  EXPECT_EQ(scb2.SHCSR, 0u);
+  s::MpuRegs none{};  // no MPU (TYPE reads 0)
+  EXPECT_FALSE(s::enable_fault_system(scb2, none, guard, 10));
 }
 
 }  // namespace

@@ -307,6 +307,67 @@ TEST(ContactAppPorts, ConsoleCommandsStatusUnknownAndIdleMidTask) {
     EXPECT_NE(console.log.find(line), std::string::npos) << line << "\n" << console.log;
 }
 
+// The board's fail-safe port (ports.h): armed once, before the first MODE = TORQUE, with the
+// frames that stop this arm; fed by completed ticks only, so a run with lost replies feeds it
+// fewer times than it ticks.
+struct CountingFailSafe final : app::FailSafe {
+  Loop* loop = nullptr;
+  int arms = 0;
+  long feeds = 0;
+  long torque_frames_at_arm = -1;
+  bool idle_at_arm = false;
+  app::StopFrames frames;
+  void arm(const app::StopFrames& f) override {
+    ++arms;
+    frames = f;
+    torque_frames_at_arm = loop->server->wam().counters().torque_frames;
+    idle_at_arm = true;
+    for (int p = 1; p <= 4; ++p) idle_at_arm = idle_at_arm && loop->server->wam().motor_mode(p) == can::MotorMode::kIdle;
+  }
+  void feed() override { ++feeds; }
+};
+
+TEST(ContactAppPorts, TheFailSafeIsArmedBeforeTorqueAndFedOnlyByCompletedTicks) {
+  Loop l;
+  ScriptedTicks ticks;
+  NoClock clock;
+  ScriptedConsole console;
+  console.script = {{1, app::Command::kStart}};
+  app::AppConfig ac;
+  ac.sequence.path_only = true;
+  ac.task.duration_s = 0.3;
+  ac.master.max_missed_ticks = 1000;  // the master holds and zeroes, but does not stop
+  CountingFailSafe fs;
+  fs.loop = &l;
+  long receives = 0;
+  l.bus.set_idle_hook([&] {
+    // Every frame lost for a stretch in the middle of the run: those ticks do not complete.
+    ++receives;
+    if (receives == 600) l.bus.set_faults(BusFaults{1.0, 0.0, 0.0, 0.0, 3, 1});
+    if (receives == 700) l.bus.set_faults(BusFaults{});
+    l.server->step(0.0);
+  });
+  app::ContactApp<float> a(l.host, ticks, clock, console, ac);
+  a.set_fail_safe(&fs);
+  a.run(nullptr);
+  l.server->step(0.0);
+  EXPECT_EQ(fs.arms, 1);
+  EXPECT_TRUE(fs.idle_at_arm);
+  EXPECT_EQ(fs.torque_frames_at_arm, 0);
+  const app::BusMasterCounters& m = a.master_counters();
+  EXPECT_GT(m.held_ticks + m.zero_torque_ticks, 0);
+  EXPECT_EQ(fs.feeds, m.complete_ticks);
+  EXPECT_LT(fs.feeds, a.counters().ticks);
+  // The frames: all four torques zero to the lower WAM's group, MODE = IDLE to every puck.
+  const auto t = can::decode_packed_torques(fs.frames.zero_torque);
+  ASSERT_EQ(t.status, can::ProtocolStatus::kOk);
+  for (std::int16_t v : t.value) EXPECT_EQ(v, 0);
+  EXPECT_EQ(fs.frames.zero_torque.id, 0x401);
+  EXPECT_EQ(fs.frames.idle.id, 0x404);
+  EXPECT_EQ(fs.frames.idle.data[0], 0x80 | 8);  // SET MODE (8, firmware 175 and later)
+  EXPECT_EQ(fs.frames.idle.data[2], static_cast<std::uint8_t>(can::MotorMode::kIdle));
+}
+
 // A work counter that advances by one at every read: each part of the profile then counts the
 // reads inside it, and a part that is not timed stays 0.
 struct CountingClock final : app::Clock {
@@ -817,6 +878,36 @@ TEST(Replay, ADifferentMasterDivergesAndThenHearsNothing) {
   can::CanFrame bad;
   bad.dlc = 9;
   EXPECT_EQ(rp.send(bad), can::CanStatus::kInvalidFrame);
+}
+
+// A board's log starts with its shell's reset report (0x01D), which no host shell sends: the
+// replay passes over it instead of calling the host's first frame a divergence.
+TEST(Replay, TheBoardShellsResetReportIsPassedOver) {
+  std::vector<can::CanFrame> log;
+  log.push_back(app::encode_reset_report(app::ResetReport{}));
+  can::CanFrame ask;
+  ask.id = 0x005;
+  ask.dlc = 1;
+  log.push_back(ask);
+  can::CanFrame reply;
+  reply.id = 0x0A6;
+  reply.dlc = 6;
+  log.push_back(reply);
+  can::CanFrame get_stat_29;  // enumeration's GET STAT to node 29 has the report's id: not passed over
+  get_stat_29.id = app::kResetReportId;
+  get_stat_29.dlc = 1;
+  get_stat_29.data[0] = 5;
+  log.push_back(get_stat_29);
+  ReplayTransport rp(log);
+  EXPECT_EQ(rp.send(ask), can::CanStatus::kOk);
+  EXPECT_FALSE(rp.diverged());
+  can::CanFrame f;
+  ASSERT_EQ(rp.receive(f, 0), can::CanStatus::kOk);
+  EXPECT_EQ(f.id, 0x0A6u);
+  EXPECT_EQ(rp.remaining(), 1u);
+  EXPECT_EQ(rp.send(get_stat_29), can::CanStatus::kOk);
+  EXPECT_FALSE(rp.diverged());
+  EXPECT_EQ(rp.remaining(), 0u);
 }
 
 TEST(Replay, CandumpLinesParseOrAreRefused) {

@@ -285,6 +285,9 @@ class ContactApp {
     }
     seq_.begin(q_found);
     apply_contact(seq_.reference());
+    // The board's watchdog starts here and its fault handlers learn this arm's stop frames:
+    // from the first MODE = TORQUE on, only completed control ticks keep the board running.
+    if (fail_safe_ != nullptr) fail_safe_->arm(master_.stop_frames());
     const StartupReport act = master_.activate();
     if (!act.ok()) {
       Line l;
@@ -312,6 +315,7 @@ class ContactApp {
       Step st;
       st.periods = periods;
       control_tick(st);
+      if (fail_safe_ != nullptr && st.out.ran) fail_safe_->feed();
       const std::uint32_t work_us = clock_.now_us() - us0, work_cy = (clock_.cycles() - cy0) & prof_mask_;
       if (observer) {
         TickRecord<S> rec;
@@ -377,6 +381,9 @@ class ContactApp {
     report_profile("all", profile_all_);
     return end_;
   }
+
+  // The board's watchdog and fault-handler frames (ports.h); null (the default) on the host.
+  void set_fail_safe(FailSafe* f) { fail_safe_ = f; }
 
   const AppCounters& counters() const { return counters_; }
   const BusMasterCounters& master_counters() const { return master_.counters(); }
@@ -506,6 +513,7 @@ class ContactApp {
   TickSource& ticks_;
   Clock& clock_;
   Console& console_;
+  FailSafe* fail_safe_ = nullptr;
   AppConfig cfg_;
   HybridController<S> ctl_;
   typename HybridController<S>::PreparedContact contact_;  // the task's plane (Eq. 40 done once)

@@ -7,9 +7,13 @@
 //               counter of the core's work (DWT cycles on silicon; SysTick counts under QEMU
 //               -icount, which are instructions)
 //   Console     the log sink (one line per call) and the command source (start, idle, status)
+//   FailSafe    (optional) what stops the arm when the software cannot: the board's watchdog,
+//               and the frames its fault handlers write straight to the CAN controller
 #pragma once
 
 #include <cstdint>
+
+#include "wam/can/can_frame.h"
 
 namespace wam::app {
 
@@ -50,6 +54,28 @@ class Console {
 
  protected:
   ~Console() = default;
+};
+
+// The two frames that stop this arm, with its pucks' property ids (they depend on the pucks'
+// firmware version, known after start-up): all four torques zero, then MODE = IDLE to every
+// WAM puck.
+struct StopFrames {
+  can::CanFrame zero_torque;
+  can::CanFrame idle;
+};
+
+class FailSafe {
+ public:
+  // Once, before the first MODE = TORQUE: the frames a fault handler sends, and the watchdog
+  // started (on the board it cannot be stopped again but by a reset).
+  virtual void arm(const StopFrames& frames) = 0;
+  // A control tick completed (every reply in, the law ran, its torque frame sent). Nothing else
+  // feeds the watchdog while the arm is in TORQUE: a loop that hangs, or holds tick after tick
+  // without stopping, is reset by it.
+  virtual void feed() = 0;
+
+ protected:
+  ~FailSafe() = default;
 };
 
 }  // namespace wam::app

@@ -368,6 +368,16 @@ class WamBusMaster {
     return confirmed;
   }
 
+  // The frames that stop the arm with its pucks' property ids (known after startup()): zero
+  // torque, then MODE = IDLE to every WAM puck. A board's fault handler sends them (ports.h).
+  StopFrames stop_frames() const {
+    StopFrames f;
+    f.zero_torque = zero_torque_frame();
+    f.idle = can::encode_set(can::make_id(can::node::kHost, can::group::kAllWamPucks, true), mode_id_,
+                             static_cast<std::int32_t>(can::MotorMode::kIdle))
+                 .value;
+    return f;
+  }
   State state() const { return state_; }
   const BusMasterCounters& counters() const { return counters_; }
   const can::PuckConversion<S>& units() const { return units_; }

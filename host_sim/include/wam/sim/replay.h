@@ -10,7 +10,8 @@
 // without the closed loop amplifying one rounding into a different trajectory.
 //
 // The script is matched by frame id (payloads differ legitimately: torques, the timing
-// report's counts). A frame whose id is not the log's next master frame is a divergence: it is
+// report's counts). The board shell's reset report (id 0x01D, sent before the application
+// starts), which no host shell sends, is passed over. A frame whose id is not the log's next master frame is a divergence: it is
 // counted, the replay stops handing up replies (the master then sees silence and stops safely),
 // and diverged() says where. receive() never waits: a reply not yet due is a timeout at once.
 #pragma once
