@@ -139,6 +139,18 @@ void BxCan::on_rx0_irq() {
   }
 }
 
+can::CanControllerStatus BxCan::controller_status() const {
+  can::CanControllerStatus s;
+  const std::uint32_t esr = r_.ESR;
+  s.state = (esr & b::ESR_BOFF.mask()) != 0u   ? can::CanErrorState::kBusOff
+            : (esr & b::ESR_EPVF.mask()) != 0u ? can::CanErrorState::kPassive
+            : (esr & b::ESR_EWGF.mask()) != 0u ? can::CanErrorState::kWarning
+                                               : can::CanErrorState::kActive;
+  s.passive_events = c_.error_passives;
+  s.bus_off_events = c_.bus_offs;
+  return s;
+}
+
 void BxCan::on_sce_irq() {
   const std::uint32_t esr = r_.ESR;
   const std::uint32_t flags = esr & (b::ESR_EWGF.mask() | b::ESR_EPVF.mask() | b::ESR_BOFF.mask());

@@ -64,6 +64,8 @@ class BxCan final : public can::CanTransport {
   CanInit init(const BxCanConfig& cfg);
   can::CanStatus send(const can::CanFrame& frame) override;
   can::CanStatus receive(can::CanFrame& frame, std::uint32_t timeout_us) override;
+  // The state from ESR (BOFF, EPVF, EWGF) now; the entries counted by on_sce_irq().
+  can::CanControllerStatus controller_status() const override;
   // Re-enter and leave initialisation mode: a manual restart after bus-off.
   CanInit recover();
 

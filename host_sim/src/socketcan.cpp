@@ -15,6 +15,32 @@
 
 namespace wam::sim {
 
+namespace {
+
+#ifndef CAN_ERR_CRTL_ACTIVE
+#define CAN_ERR_CRTL_ACTIVE 0x40  // back to error-active (linux/can/error.h since 4.x)
+#endif
+
+// The controller state a driver's error frame reports (linux/can/error.h), onto *s.
+void note_error_state(const can_frame& cf, can::CanControllerStatus* s) {
+  using can::CanErrorState;
+  const auto enter = [s](CanErrorState st) {
+    if (st == s->state) return;
+    if (st == CanErrorState::kBusOff) ++s->bus_off_events;
+    if (st == CanErrorState::kPassive && s->state != CanErrorState::kBusOff) ++s->passive_events;
+    s->state = st;
+  };
+  if (cf.can_id & CAN_ERR_BUSOFF) return enter(CanErrorState::kBusOff);
+  if (cf.can_id & CAN_ERR_RESTARTED) return enter(CanErrorState::kActive);
+  if (!(cf.can_id & CAN_ERR_CRTL)) return;
+  const std::uint8_t c = cf.data[1];
+  if (c & (CAN_ERR_CRTL_RX_PASSIVE | CAN_ERR_CRTL_TX_PASSIVE)) enter(CanErrorState::kPassive);
+  else if (c & (CAN_ERR_CRTL_RX_WARNING | CAN_ERR_CRTL_TX_WARNING)) enter(CanErrorState::kWarning);
+  else if (c & CAN_ERR_CRTL_ACTIVE) enter(CanErrorState::kActive);
+}
+
+}  // namespace
+
 using can::CanFrame;
 using can::CanStatus;
 
@@ -100,6 +126,7 @@ CanStatus SocketCan::receive(CanFrame& f, std::uint32_t timeout_us) {
     // Every error frame, bus-off included, is kErrorFrame (can_transport.h; kBusOff is send()'s
     // answer). Its class bits stay in f.id (CAN_ERR_BUSOFF, CAN_ERR_CRTL, ...).
     ++error_frames_;
+    note_error_state(cf, &status_);
     return CanStatus::kErrorFrame;
   }
   return CanStatus::kOk;

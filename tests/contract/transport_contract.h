@@ -590,7 +590,23 @@ TYPED_TEST_P(TransportBusOffContract, SendingWhileBusOffIsAsDeclared) {
   }
 }
 
-REGISTER_TYPED_TEST_SUITE_P(TransportBusOffContract, BusOffComesUpAsAnErrorFrame, SendingWhileBusOffIsAsDeclared);
+// What a bus master stops on (wam_bus_master.h): the controller's state says bus-off while it is,
+// and the entry is counted once, also after the way back.
+TYPED_TEST_P(TransportBusOffContract, BusOffIsInTheControllerStatus) {
+  auto& dut = this->dut();
+  const can::CanControllerStatus before = dut.controller_status();
+  this->rig().peer_bus_off(true);
+  EXPECT_GE(this->take_error_frames(kArriveUs), 1);
+  EXPECT_EQ(dut.controller_status().state, can::CanErrorState::kBusOff);
+  EXPECT_EQ(dut.controller_status().bus_off_events, before.bus_off_events + 1);
+  this->rig().peer_bus_off(false);
+  this->take_error_frames(kQuietUs);
+  EXPECT_NE(dut.controller_status().state, can::CanErrorState::kBusOff) << "still bus-off after the way back";
+  EXPECT_EQ(dut.controller_status().bus_off_events, before.bus_off_events + 1);
+}
+
+REGISTER_TYPED_TEST_SUITE_P(TransportBusOffContract, BusOffComesUpAsAnErrorFrame, SendingWhileBusOffIsAsDeclared,
+                            BusOffIsInTheControllerStatus);
 
 // ---- Link loss: rigs whose peer can hang up (link_loss) ----------------------------------------
 

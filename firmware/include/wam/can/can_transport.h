@@ -11,6 +11,9 @@
 //    (0: poll). kTimeout when nothing came. Error frames are handed up as frames with
 //    `error` set (and reported as kErrorFrame), so the caller can count them.
 //  - A backend never delivers a frame it sent back to its own receive() (no local echo).
+//  - controller_status() says what the backend knows of its controller's fault confinement
+//    (ISO 11898-1: error-active, error-warning, error-passive, bus-off) and how often it entered
+//    error-passive and bus-off; a backend without a controller says error-active, no events.
 #pragma once
 
 #include <cstdint>
@@ -46,10 +49,34 @@ constexpr const char* can_status_name(CanStatus s) noexcept {
   return "?";
 }
 
+// A CAN controller's fault confinement state (ISO 11898-1): error-active (both error counters
+// below 96), error-warning (one at 96 or more: still active), error-passive (one past 127: the
+// node may only signal errors passively), bus-off (the transmit counter past 255: it has left
+// the bus until it has seen 128 × 11 recessive bits). In this order: worse is greater.
+enum class CanErrorState : std::uint8_t { kActive = 0, kWarning, kPassive, kBusOff };
+
+constexpr const char* can_error_state_name(CanErrorState s) noexcept {
+  switch (s) {
+    case CanErrorState::kActive: return "error-active";
+    case CanErrorState::kWarning: return "error-warning";
+    case CanErrorState::kPassive: return "error-passive";
+    case CanErrorState::kBusOff: return "bus-off";
+  }
+  return "?";
+}
+
+struct CanControllerStatus {
+  CanErrorState state = CanErrorState::kActive;  // now
+  std::uint32_t passive_events = 0;  // entries into error-passive since the backend started
+  std::uint32_t bus_off_events = 0;  // entries into bus-off
+};
+
 class CanTransport {
  public:
   virtual CanStatus send(const CanFrame& frame) = 0;
   virtual CanStatus receive(CanFrame& frame, std::uint32_t timeout_us) = 0;
+  // From the controller's status register, or from the error frames the backend handed up.
+  virtual CanControllerStatus controller_status() const { return {}; }
 
  protected:
   ~CanTransport() = default;  // not owned through this interface

@@ -27,6 +27,8 @@ class BusRecorder final : public can::CanTransport {
 
   can::CanStatus send(const can::CanFrame& frame) override;
   can::CanStatus receive(can::CanFrame& frame, std::uint32_t timeout_us) override;
+  // The inner transport's: a master behind the recorder sees its controller's state.
+  can::CanControllerStatus controller_status() const override { return inner_.controller_status(); }
 
   // Logs every frame sent or received to `os` (nullptr: stop). Time stamps come from `clock`
   // (seconds; default: the wall clock, CLOCK_REALTIME, as candump writes them).

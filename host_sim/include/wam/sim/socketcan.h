@@ -23,6 +23,9 @@ class SocketCan final : public can::CanTransport {
 
   can::CanStatus send(const can::CanFrame& frame) override;
   can::CanStatus receive(can::CanFrame& frame, std::uint32_t timeout_us) override;
+  // From the driver's error frames handed up so far (CAN_ERR_CRTL warning/passive/active,
+  // CAN_ERR_BUSOFF, CAN_ERR_RESTARTED).
+  can::CanControllerStatus controller_status() const override { return status_; }
 
   // Waits until a frame can be read: 1 readable, 0 timed out (or interrupted by a signal), -1 error.
   int wait_readable(std::uint32_t timeout_us);
@@ -35,6 +38,7 @@ class SocketCan final : public can::CanTransport {
   int fd_;
   std::string iface_;
   long error_frames_ = 0;
+  can::CanControllerStatus status_;
 };
 
 }  // namespace wam::sim
