@@ -4,6 +4,8 @@
 
 #include <bitset>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "wam/sim/memory_bus.h"
 #include "can_frames.h"
@@ -135,6 +137,206 @@ TEST(MemoryBusFaults, SeededAndAtTheConfiguredRate) {
   EXPECT_EQ(p1.first, p2.first);
   EXPECT_NE(p1.first, p3.first);
   EXPECT_NEAR(static_cast<double>(p1.second) / 10000.0, 0.3, 0.02);
+}
+
+// The frames a node has waiting, in order (their first data byte), and their tags.
+std::string drain_bytes(MemoryBus::Endpoint& n, std::vector<std::uint64_t>* tags = nullptr) {
+  std::string got;
+  CanFrame g;
+  while (n.receive(g, 0) == CanStatus::kOk) {
+    got += static_cast<char>('0' + g.data[0]);
+    if (tags) tags->push_back(n.last_tag());
+  }
+  return got;
+}
+
+TEST(MemoryBusFaults, ReorderSwapsWithTheNextFrameOrArrivesWhenNothingFollows) {
+  BusFaults f;
+  f.reorder = 1.0;
+  MemoryBus bus("m", f);
+  auto& a = bus.attach("a");
+  auto& b = bus.attach("b");
+  for (std::uint8_t i = 1; i <= 4; ++i) a.send(frame(0x001, {i}));
+  // 1 is held, 2 comes and goes first, 1 after it; 3 is held, 4 first, then 3.
+  EXPECT_EQ(drain_bytes(b), "2143");
+  a.send(frame(0x001, {5}));  // held: nothing follows it before b looks
+  EXPECT_EQ(b.pending(), 1u);
+  EXPECT_EQ(drain_bytes(b), "5");  // it arrives when b finds its queue empty: reordered, not lost or late
+  EXPECT_EQ(bus.counters().reordered, 3);
+}
+
+TEST(MemoryBusFaults, TickDelaysArriveJustBeforeTheNextFrameOnceDue) {
+  BusFaults f;
+  f.delay = 1.0;
+  f.delay_ticks_min = f.delay_ticks_max = 2;
+  f.period_s = 0.001;
+  MemoryBus bus("m", f);
+  auto& a = bus.attach("a");
+  auto& b = bus.attach("b");
+  bus.set_time(0.010);
+  a.send(frame(0x001, {1}));  // due at 0.012
+  bus.set_faults(BusFaults{});
+  bus.set_time(0.011);
+  a.send(frame(0x001, {2}));
+  EXPECT_EQ(drain_bytes(b), "2");
+  bus.set_time(0.012);
+  EXPECT_EQ(b.pending(), 0u);  // due, but time alone does not deliver it: the next frame on the bus does
+  a.send(frame(0x001, {3}));
+  EXPECT_EQ(drain_bytes(b), "13");
+  EXPECT_EQ(bus.counters().delayed, 1);
+}
+
+TEST(MemoryBusFaults, PerFrameFaultsActFromTheirStartTime) {
+  BusFaults f;
+  f.drop = 1.0;
+  f.from_s = 0.5;
+  MemoryBus bus("m", f);
+  auto& a = bus.attach("a");
+  auto& b = bus.attach("b");
+  a.send(frame(0x001, {1}));
+  bus.set_time(0.5);
+  a.send(frame(0x001, {2}));
+  EXPECT_EQ(drain_bytes(b), "1");
+  EXPECT_EQ(bus.counters().dropped, 1);
+}
+
+// Two nodes, `a` with one scheduled fault over `w`.
+struct NodePair {
+  MemoryBus bus;
+  MemoryBus::Endpoint& a = bus.attach("a");
+  MemoryBus::Endpoint& b = bus.attach("b");
+  NodePair(TimeWindow NodeFaults::*fault, TimeWindow w) {
+    NodeFaults nf;
+    nf.*fault = w;
+    bus.set_node_faults(a, nf);
+  }
+};
+
+TEST(MemoryBusNodeFaults, ASilentNodeIsNotHeardForItsWindow) {
+  NodePair n(&NodeFaults::silent, {0.1, 0.2});
+  auto& [bus, a, b] = n;
+  a.send(frame(0x001, {1}));
+  bus.set_time(0.1);
+  a.send(frame(0x001, {2}));
+  b.send(frame(0x002, {7}));  // it still hears
+  bus.set_time(0.2);
+  a.send(frame(0x001, {3}));
+  EXPECT_EQ(drain_bytes(b), "13");
+  EXPECT_EQ(drain_bytes(a), "7");
+  EXPECT_EQ(bus.counters().silenced, 1);
+  EXPECT_EQ(bus.counters().frames, 3);  // a silenced frame never reached the bus
+}
+
+// A controller that leaves the bus: send() says kBusOff, nothing reaches it, and an error frame in
+// SocketCAN's layout (CAN_ERR_BUSOFF 0x40, then CAN_ERR_RESTARTED 0x100) comes up at each end;
+// its status counts the entry once.
+TEST(MemoryBusNodeFaults, BusOffRefusesSendsLosesDeliveriesAndReportsIt) {
+  NodePair n(&NodeFaults::bus_off, {1.0, 1.005});
+  auto& [bus, a, b] = n;
+  EXPECT_EQ(a.controller_status().state, can::CanErrorState::kActive);
+  bus.set_time(1.0);
+  EXPECT_EQ(a.controller_status().state, can::CanErrorState::kBusOff);
+  EXPECT_EQ(a.controller_status().bus_off_events, 1u);
+  EXPECT_EQ(a.send(frame(0x001, {1})), CanStatus::kBusOff);
+  b.send(frame(0x002, {2}));
+  CanFrame g;
+  ASSERT_EQ(a.receive(g, 0), CanStatus::kErrorFrame);
+  EXPECT_TRUE(g.error);
+  EXPECT_EQ(g.id, 0x040u);
+  EXPECT_EQ(a.receive(g, 0), CanStatus::kTimeout);  // b's frame never reached it
+  EXPECT_EQ(b.pending(), 0u);
+  bus.set_time(1.005);
+  ASSERT_EQ(a.receive(g, 0), CanStatus::kErrorFrame);
+  EXPECT_EQ(g.id, 0x100u);
+  const can::CanControllerStatus s = a.controller_status();
+  EXPECT_EQ(s.state, can::CanErrorState::kActive);
+  EXPECT_EQ(s.bus_off_events, 1u);
+  EXPECT_EQ(a.send(frame(0x001, {3})), CanStatus::kOk);
+  EXPECT_EQ(drain_bytes(b), "3");
+  EXPECT_EQ(bus.counters().bus_off_refused, 1);
+  EXPECT_EQ(bus.counters().bus_off_lost, 1);
+  EXPECT_EQ(bus.counters().error_frames, 2);
+}
+
+TEST(MemoryBusNodeFaults, ErrorPassiveIsReportedWhileFramesFlow) {
+  NodePair n(&NodeFaults::error_passive, {0.0, 0.01});
+  auto& [bus, a, b] = n;
+  CanFrame g;
+  ASSERT_EQ(a.receive(g, 0), CanStatus::kErrorFrame);
+  EXPECT_EQ(g.id, 0x004u);     // CAN_ERR_CRTL
+  EXPECT_EQ(g.data[1], 0x30);  // RX and TX passive
+  EXPECT_EQ(a.controller_status().state, can::CanErrorState::kPassive);
+  EXPECT_EQ(a.controller_status().passive_events, 1u);
+  EXPECT_EQ(a.send(frame(0x001, {1})), CanStatus::kOk);
+  EXPECT_EQ(drain_bytes(b), "1");
+  bus.set_time(0.01);
+  ASSERT_EQ(a.receive(g, 0), CanStatus::kErrorFrame);
+  EXPECT_EQ(g.data[1], 0x40);  // back to error-active
+  EXPECT_EQ(a.controller_status().state, can::CanErrorState::kActive);
+}
+
+TEST(MemoryBusNodeFaults, ABabblerFloodsAfterEveryOtherFrameWithForgedTags) {
+  MemoryBus bus;
+  auto& a = bus.attach("a");
+  auto& b = bus.attach("b");
+  auto& noisy = bus.attach("babbler");
+  NodeFaults nf;
+  nf.babble = TimeWindow{0.0, 1.0};
+  nf.babble_id = 0x443;
+  nf.babble_dlc = 3;
+  nf.babble_per_frame = 4;
+  bus.set_node_faults(noisy, nf);
+  a.set_send_tag(7);
+  a.send(frame(0x404, {48}));
+  std::vector<std::uint64_t> tags;
+  CanFrame g;
+  int babble = 0;
+  while (b.receive(g, 0) == CanStatus::kOk) {
+    tags.push_back(b.last_tag());
+    if (g.id == 0x443u) {
+      ++babble;
+      EXPECT_EQ(g.dlc, 3);
+    }
+  }
+  EXPECT_EQ(babble, 4);
+  ASSERT_EQ(tags.size(), 5u);
+  EXPECT_EQ(tags[0], 7u);
+  for (std::size_t i = 1; i < tags.size(); ++i) EXPECT_EQ(tags[i], MemoryBus::kForgedTag);
+  EXPECT_EQ(bus.counters().babbled, 4);
+  EXPECT_EQ(bus.counters().frames, 5);
+  EXPECT_EQ(noisy.pending(), 1u);  // it hears the bus too
+  bus.set_time(1.0);
+  a.send(frame(0x404, {48}));
+  EXPECT_EQ(bus.counters().babbled, 4);  // its window is over
+}
+
+TEST(MemoryBus, TagsTravelWithTheirFramesThroughEveryFault) {
+  BusFaults f;
+  f.duplicate = 1.0;
+  f.corrupt = 1.0;
+  MemoryBus bus("m", f);
+  auto& a = bus.attach("a");
+  auto& b = bus.attach("b");
+  a.set_send_tag(41);
+  a.send(frame(0x001, {1, 2, 3}));
+  a.set_send_tag(42);
+  a.send(frame(0x001, {1, 2, 3}));
+  std::vector<std::uint64_t> tags;
+  CanFrame g;
+  while (b.receive(g, 0) == CanStatus::kOk) tags.push_back(b.last_tag());
+  EXPECT_EQ(tags, (std::vector<std::uint64_t>{41, 41, 42, 42}));
+  BusFaults d;
+  d.delay = 1.0;
+  d.delay_frames = 1;
+  bus.set_faults(d);
+  a.set_send_tag(43);
+  a.send(frame(0x001, {4}));
+  bus.set_faults(BusFaults{});
+  a.set_send_tag(44);
+  a.send(frame(0x001, {5}));
+  tags.clear();
+  while (b.receive(g, 0) == CanStatus::kOk) tags.push_back(b.last_tag());
+  EXPECT_EQ(tags, (std::vector<std::uint64_t>{43, 44}));
 }
 
 TEST(Candump, FormatsAsCandumpDoes) {
