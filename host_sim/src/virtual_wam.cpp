@@ -119,6 +119,19 @@ std::uint8_t VirtualWam::motor_id(Property p) const {
   return r.ok() ? r.value : 0xFF;
 }
 
+void VirtualWam::reset_puck(int puck) {
+  if (puck < 1 || puck > kPucks) return;
+  const auto i = static_cast<std::size_t>(puck - 1);
+  Puck& p = pucks_[i];
+  p = Puck{};  // STAT 0 (monitor), MODE IDLE
+  p.cts = cfg_.units.cts[i];
+  p.ipnm = cfg_.units.ipnm[i];
+  p.pidx = puck;
+  held_units_[i] = 0;
+  configure_conversion();
+  ++counters_.puck_resets;
+}
+
 // ---- time -----------------------------------------------------------------------------------
 
 void VirtualWam::check_watchdog() {

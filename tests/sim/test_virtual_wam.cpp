@@ -433,6 +433,43 @@ TEST(VirtualWamWatchdog, NoTorqueFramesDropsToIdleAndLatches) {
   EXPECT_FALSE(rig.wam.faults().watchdog_latched);
 }
 
+// A puck that resets (a fault to inject, for the fault campaign) is a freshly started puck: monitor
+// mode, IDLE, no torque held, its configured CTS/IPNM/PIDX; it answers VERS, ROLE and STAT only
+// (no position), the arm brakes, and only a new wake and MODE = TORQUE bring it back.
+TEST(VirtualWamFaults, APuckThatResetsIsBackInItsPowerUpState) {
+  Rig rig;
+  rig.wake_all();
+  EXPECT_TRUE(rig.exchange(set(3, kPidx, 4)).empty());  // set up differently from power-up
+  EXPECT_TRUE(rig.exchange(set(3, kPidx, 3)).empty());
+  EXPECT_TRUE(rig.exchange(set(3, kCts, 8192)).empty());
+  rig.torque_mode();
+  rig.exchange(torques({100, 200, 300, 400}));
+  EXPECT_EQ(rig.wam.held_units()[2], 300);
+  rig.wam.reset_puck(3);
+  EXPECT_EQ(rig.wam.counters().puck_resets, 1);
+  EXPECT_EQ(rig.wam.stat(3), 0);
+  EXPECT_EQ(rig.wam.motor_mode(3), can::MotorMode::kIdle);
+  EXPECT_EQ(rig.wam.held_units()[2], 0);
+  EXPECT_TRUE(rig.wam.braked());
+  EXPECT_EQ(rig.wam.motor_mode(1), can::MotorMode::kTorque);  // the others are as they were
+  // GET P to the group: three answers, none from puck 3.
+  const auto replies = rig.exchange(get(group::kAllWamPucks, kP, true));
+  ASSERT_EQ(replies.size(), 3u);
+  for (const CanFrame& f : replies) EXPECT_NE(can::decode_id(f.id).sender, 3);
+  EXPECT_EQ(rig.get_value(3, kStat), 0);
+  EXPECT_EQ(rig.get_value(3, kVers), 200);
+  EXPECT_TRUE(rig.exchange(get(3, kMode)).empty());  // monitor mode: not in its table
+  rig.exchange(torques({100, 200, 300, 400}));
+  EXPECT_EQ(rig.wam.held_units()[2], 0);  // ignored
+  // A new start-up brings it back with its configured values.
+  EXPECT_TRUE(rig.exchange(set(3, kStat, 2)).empty());
+  EXPECT_EQ(rig.get_value(3, kCts), 4096);
+  EXPECT_EQ(rig.get_value(3, kMode), 0);
+  rig.wam.reset_puck(0);  // not a puck: nothing
+  rig.wam.reset_puck(5);
+  EXPECT_EQ(rig.wam.counters().puck_resets, 1);
+}
+
 // ---- F/T sensor -----------------------------------------------------------------------------
 
 Vec4d gravity_comp(const Wam4Model<double>& m, const Vec4d& q) {

@@ -36,6 +36,9 @@ class VirtualWamServer {
   // wall time now_s (seconds, any monotonic origin), then handle the frames.
   int step(double now_s);
 
+  // A fault to inject: puck 1..4 resets to its power-up state (VirtualWam::reset_puck).
+  void reset_puck(int puck) { wam_->reset_puck(puck); }
+
   ServeEnd end() const { return end_; }
   // Whether the master reported phases, and whether its path phase was scored (begun, ended).
   bool phases_reported() const { return phased_; }

@@ -28,6 +28,10 @@
 //  - Torque watchdog: while any puck is in TORQUE, if no torque command (packed frame or SET T)
 //    came for `watchdog_timeout_s` of simulated time, every puck drops to 0 torque and MODE
 //    IDLE and the fault is latched (faults(); clear_faults() clears the latch only).
+//  - A puck that resets (reset_puck(), a fault to inject: a brown-out or the puck's own
+//    watchdog) is back in its power-up state: STAT 0 (monitor mode: VERS, ROLE and STAT only,
+//    so no position replies), MODE IDLE, no torque held (so the arm brakes), CTS, IPNM and PIDX
+//    as configured. Only SET STAT = 2 and a new set-up bring it back, as after power-up.
 //
 // F/T sensor (node 8): GET FT → force (group 10) and torque (group 11) frames from one sample
 // of plant.evaluate(τ).contact.wrench, τ the held joint torque (zero while braked), as the
@@ -98,6 +102,7 @@ struct VirtualWamCounters {
   long torque_frames = 0;      // packed-torque frames accepted
   long torque_frames_ignored_idle = 0;  // packed-torque frames that found a puck not in TORQUE
   long watchdog_trips = 0;
+  long puck_resets = 0;        // reset_puck() calls
   // What this node set sent.
   long sent_frames = 0;
   long sent_bits_worst_case = 0;  // spec §5
@@ -131,6 +136,8 @@ class VirtualWam {
   // Real-time loop step: maps wall time to simulated time (the first call anchors now_s to
   // time()), advances to it, then poll()s. Returns what poll() returned.
   int tick_wall(double now_s);
+  // Puck 1..4 resets to its power-up state (see above); other numbers are ignored.
+  void reset_puck(int puck);
 
   // Called for every accepted packed-torque frame, after the held torque is set and before
   // lockstep advances time: the plant is at the state the frame answers (wam-sim --can logs
