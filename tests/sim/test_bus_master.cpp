@@ -202,7 +202,7 @@ class LateReply final : public can::CanTransport {
     return inner_.send(f);
   }
   can::CanStatus receive(can::CanFrame& f, std::uint32_t timeout_us) override {
-    if (release_ && held_) {
+    if (release_ && held_ && (!in_window_ || sent_ > sends_at_release_)) {
       f = *held_;
       held_.reset();
       release_ = false;
@@ -210,20 +210,25 @@ class LateReply final : public can::CanTransport {
       return can::CanStatus::kOk;
     }
     const can::CanStatus st = inner_.receive(f, timeout_us);
-    if (st == can::CanStatus::kOk && hold_ && !held_ && can::decode_id(f.id).is_group &&
-        can::decode_id(f.id).receiver_or_group == can::group::kPosition && can::decode_id(f.id).sender == puck_) {
+    const can::IdFields id = can::decode_id(f.id);
+    if (st == can::CanStatus::kOk && hold_ && !held_ && id.is_group && id.receiver_or_group == group_ && id.sender == sender_) {
       held_ = f;
       hold_ = false;
       return inner_.receive(f, timeout_us);
     }
     return st;
   }
-  void hold_next_from(std::uint8_t puck) {
+  // The next reply from `sender` to `group` (a puck's position by default) is kept back.
+  void hold_next_from(std::uint8_t sender, std::uint8_t group = can::group::kPosition) {
     hold_ = true;
-    puck_ = puck;
+    sender_ = sender;
+    group_ = group;
   }
-  void release() {
+  // ... and handed up at the next receive (the next tick's drain), or, `in_window`, at the first
+  // receive after the next send: inside the next tick's reply window, ahead of the fresh replies.
+  void release(bool in_window = false) {
     release_ = true;
+    in_window_ = in_window;
     sends_at_release_ = sent_;
   }
   long delivered_after_sends() const { return delivered_after_sends_; }
@@ -231,8 +236,8 @@ class LateReply final : public can::CanTransport {
 
  private:
   can::CanTransport& inner_;
-  bool hold_ = false, release_ = false;
-  std::uint8_t puck_ = 0;
+  bool hold_ = false, release_ = false, in_window_ = false;
+  std::uint8_t sender_ = 0, group_ = 0;
   std::optional<can::CanFrame> held_;
   long sent_ = 0, sends_at_release_ = 0, delivered_after_sends_ = -1;
 };
@@ -256,6 +261,98 @@ TEST(BusMaster, AReplyThatCameAfterItsTickIsNeverTheNextTicks) {
   EXPECT_EQ(c.unexpected_frames, 0);  // no duplicate: each puck's one fresh reply
   EXPECT_EQ(c.late_windows, 1);
   EXPECT_EQ(r.host.pending(), 0u);
+}
+
+// Issue 14, item 4 (the fault campaign found it): a reply of the tick before that arrives inside
+// this tick's window, ahead of the fresh one. Position replies carry no sequence number (spec §4),
+// so the master cannot tell which of puck 2's two replies is this tick's: it holds the tick
+// instead of computing from the first (the late one, before this rule).
+TEST(BusMaster, TwoDifferentRepliesFromOnePuckInOneWindowHoldTheTick) {
+  Rig r;
+  LateReply late(r.host);
+  r.master = std::make_unique<WamBusMaster<double>>(late, r.ctl, BusMasterConfig{});
+  ASSERT_TRUE(r.start().ok());
+  for (int k = 0; k < 300; ++k) ASSERT_TRUE(r.tick(k * 0.001).ran);
+  late.hold_next_from(can::node::kPuck2);
+  EXPECT_FALSE(r.tick(0.300).ran);  // puck 2's reply is missing from this tick: held torque
+  for (int k = 301; k < 310; ++k) ASSERT_TRUE(r.tick(k * 0.001).ran);
+  late.release(/*in_window=*/true);  // ... and comes, 10 ticks late, after a tick's GET P
+  EXPECT_FALSE(r.tick(0.310).ran) << "computed from a window that held two different replies of puck 2";
+  EXPECT_GE(late.delivered_after_sends(), 1);
+  const auto& c = r.master->counters();
+  EXPECT_EQ(c.conflict_ticks, 1);
+  EXPECT_EQ(c.conflicting_replies, 1);
+  EXPECT_EQ(c.held_ticks, 2);
+  EXPECT_TRUE(r.tick(0.311).ran);  // one reply each again: computed
+}
+
+// The same for the last reply of a tick (puck 4's, with force sensing off): with the late one
+// first, the window is complete before the fresh one is read, so the frames already received are
+// read too before the tick computes.
+TEST(BusMaster, ALateReplyAheadOfTheLastExpectedOneIsSeenBeforeTheTickComputes) {
+  Rig r;
+  LateReply late(r.host);
+  r.master = std::make_unique<WamBusMaster<double>>(late, r.ctl, BusMasterConfig{});
+  ASSERT_TRUE(r.start().ok());
+  r.master->set_force_sensing(false);
+  for (int k = 0; k < 300; ++k) ASSERT_TRUE(r.tick(k * 0.001).ran);
+  late.hold_next_from(can::node::kPuck4);
+  EXPECT_FALSE(r.tick(0.300).ran);
+  for (int k = 301; k < 310; ++k) ASSERT_TRUE(r.tick(k * 0.001).ran);
+  late.release(/*in_window=*/true);
+  EXPECT_FALSE(r.tick(0.310).ran) << "computed with puck 4's position of 10 ticks before";
+  EXPECT_EQ(r.master->counters().conflict_ticks, 1);
+  EXPECT_EQ(r.host.pending(), 0u);  // the fresh one was read, not left for the next drain
+}
+
+// A copy of a reply, byte for byte (a duplicate on the bus), is one reply: every tick runs.
+TEST(BusMaster, AnIdenticalCopyOfAReplyIsOneReply) {
+  Rig r;
+  ASSERT_TRUE(r.start().ok());
+  r.bus.set_faults(BusFaults{0.0, 1.0, 0.0, 0.0, 3, 1});  // every delivery twice (the F/T sensor noiseless here)
+  for (int k = 0; k < 20; ++k) ASSERT_TRUE(r.tick(k * 0.001).ran) << k;
+  const auto& c = r.master->counters();
+  EXPECT_EQ(c.conflict_ticks, 0);
+  EXPECT_GT(c.duplicate_replies, 20 * 6);
+}
+
+// A bit flipped high in a position (CAN's CRC would catch it; the in-memory bus lets it through):
+// no joint moves that far in a period, so the tick is held rather than computed from it.
+TEST(BusMaster, APositionNoJointCanReachHoldsTheTick) {
+  struct FlipOnce final : can::CanTransport {
+    can::CanTransport& inner;
+    bool armed = false;
+    explicit FlipOnce(can::CanTransport& i) : inner(i) {}
+    can::CanStatus send(const can::CanFrame& f) override { return inner.send(f); }
+    can::CanStatus receive(can::CanFrame& f, std::uint32_t t) override {
+      const can::CanStatus st = inner.receive(f, t);
+      const can::IdFields id = can::decode_id(f.id);
+      if (st == can::CanStatus::kOk && armed && id.is_group && id.receiver_or_group == can::group::kPosition && id.sender == 1) {
+        f.data[0] ^= 0x08;  // bit 19 of the count: 128 motor revolutions, 19 rad on joint 1
+        armed = false;
+      }
+      return st;
+    }
+  };
+  Rig r;
+  FlipOnce flip(r.host);
+  r.master = std::make_unique<WamBusMaster<double>>(flip, r.ctl, BusMasterConfig{});
+  ASSERT_TRUE(r.start().ok());
+  for (int k = 0; k < 50; ++k) ASSERT_TRUE(r.tick(k * 0.001).ran);
+  flip.armed = true;
+  const auto t = r.tick(0.050);
+  EXPECT_FALSE(t.ran) << "computed from q1 = " << t.q(0);
+  EXPECT_EQ(r.master->counters().implausible_ticks, 1);
+  EXPECT_TRUE(r.tick(0.051).ran);
+  // The bound is the configured speed: at 1 mrad/s the arm's own motion on this path is
+  // implausible, tick after tick, until the missed-tick stop.
+  BusMasterConfig slow;
+  slow.max_joint_speed_rad_s = 1e-3;
+  Rig s({}, slow);
+  ASSERT_TRUE(s.start().ok());
+  for (int k = 0; k < 400 && s.master->state() == WamBusMaster<double>::State::kRunning; ++k) s.tick(k * 0.001);
+  EXPECT_EQ(s.master->counters().idle_stops, 1);  // the missed-tick stop
+  EXPECT_EQ(s.master->counters().implausible_ticks, slow.max_missed_ticks);
 }
 
 // With a clock, a request's replies have one window in all: a stream of frames that are not the

@@ -24,6 +24,18 @@
 // most one tick); from the second missed tick on it commands zero torque, and after
 // `max_missed_ticks` in a row it sets MODE = IDLE and stops (state kStopped). Every such
 // event is counted. A frame it did not ask for is counted and ignored.
+// Replies carry no sequence number (spec §4: "the host matches replies by sender id"), so:
+//   - what is already waiting when a tick starts is drained, never taken as its answer;
+//   - after the last expected reply, the frames already received are read too (no waiting);
+//   - a second reply from one node in one window: the same frame byte for byte is a copy (a
+//     duplicate on the bus, counted and ignored); a different one means one of the two is
+//     not this tick's (a late reply of an earlier tick), and the master cannot tell which:
+//     the tick is not computed but held, as a missing reply is (counted: conflict_ticks).
+//   - a position that no joint can have reached since the last sample (max_joint_speed_rad_s)
+//     is not taken: the tick is held (implausible_ticks).
+//   What no rule can catch: a late reply that arrives inside a later tick's window while that
+//   tick's own reply from the same node is lost or later still — it is one plausible reply
+//   from the right sender (the fault campaign measures how often: README, Fault campaign).
 #pragma once
 
 #include <array>
@@ -49,6 +61,12 @@ struct BusMasterConfig {
   bool use_force_sensor = true;
   int wake_polls = 20;                   // STAT polls after SET STAT = 2
   double velocity_cutoff_rad_s = 180.0;  // libbarrett's filter (spec sheet §2)
+  // No joint of the arm moves this fast: a position reply that says one did, since the last
+  // sample, is not a position (a value garbled past the CAN CRC, or another node's frame with a
+  // puck's id) and the tick is held (implausible_ticks). 10 rad/s is 9 m/s at the tool, about
+  // ten times what the task's fastest move (SequenceConfig::move_speed_rad_s, 0.8 rad/s) and a
+  // WAM's tip speeds come to.
+  double max_joint_speed_rad_s = 10.0;
 };
 
 enum class StartupStep : std::uint8_t { kOk, kEnumerate, kWake, kReadProperties, kCheckPuck, kSetMode, kSend, kReadPosition };
@@ -95,6 +113,10 @@ struct BusMasterCounters {
   long idle_unconfirmed = 0;      // stops where some puck did not (no answer, or another mode)
   long shutdown_frames = 0;       // frames sent and received by the stops (zero torque, IDLE, read-back)
   long shutdown_bits = 0;         // their worst-case bits (spec §5)
+  long duplicate_replies = 0;     // a second copy of a node's reply, byte for byte, in one window (ignored)
+  long conflicting_replies = 0;   // a second, different reply from a node in one window
+  long conflict_ticks = 0;        // ticks held because of them (the master cannot tell which is this tick's)
+  long implausible_ticks = 0;     // ticks held because a position moved faster than max_joint_speed_rad_s
 };
 
 template <typename S>
@@ -122,6 +144,7 @@ class WamBusMaster {
                Clock* clock = nullptr)
       : bus_(bus), ctl_(controller), cfg_(cfg), clock_(clock), sense_ft_(cfg.use_force_sensor) {
     vel_.configure(sc<S>(cfg.velocity_cutoff_rad_s), controller.config().period_s);
+    max_step_ = sc<S>(cfg.max_joint_speed_rad_s) * controller.config().period_s;
   }
 
   StartupReport startup() {
@@ -196,10 +219,15 @@ class WamBusMaster {
     if (state_ != State::kReady && state_ != State::kRunning) return false;
     if (!send(can::encode_get_position(p_id_).value)) return false;
     std::array<std::int32_t, 4> counts{};
-    std::uint32_t have = 0;
-    collect(0xFu, have, [&](const can::CanFrame& f) { take_position(f, counts, have); });
-    if ((have & 0xFu) != 0xFu) return false;
+    Window w;
+    const auto take = [&](const can::CanFrame& f) { take_position(f, counts, w); };
+    const int used = collect(0xFu, w.have, take);
+    if ((w.have & 0xFu) == 0xFu) linger(kMaxFramesPerWait - used, take);
+    if ((w.have & 0xFu) != 0xFu || w.conflict) return false;
     q = units_.counts_to_joint(counts);
+    q_last_ = q;  // the reference of the first tick's plausibility check (the arm is braked until then)
+    have_sample_ = true;
+    since_sample_ = 0;
     return true;
   }
 
@@ -259,7 +287,7 @@ class WamBusMaster {
     // Nothing already waiting is an answer to this tick: a reply that came after its tick's
     // window (or anything else) is drained before the requests go out. (The protocol carries no
     // sequence number: a reply a whole period late that lands between this drain and the request
-    // cannot be told from a fresh one; the duplicate that then follows is counted.)
+    // cannot be told from a fresh one by its content; see the header for what the window does.)
     drain();
     // Requests: positions from the WAM group, then the F/T sensor.
     const bool ft = sense_ft_;
@@ -267,43 +295,53 @@ class WamBusMaster {
     if (ft) sent = send(can::encode_get_ft().value) && sent;
     // Replies.
     std::array<std::int32_t, 4> counts{};
-    std::uint32_t have = 0;
+    Window w;
     const std::uint32_t want = 0xFu | (ft ? 0x30u : 0u);
     Vec3<S> force = Vec3<S>::Zero(), moment = Vec3<S>::Zero();
     auto take = [&](const can::CanFrame& f) {
       const can::IdFields id = can::decode_id(f.id);
       if (id.is_group && id.receiver_or_group == can::group::kPosition) {
-        take_position(f, counts, have);
+        take_position(f, counts, w);
       } else if (!ft) {
         count_unexpected();
       } else if (id.is_group && (id.receiver_or_group == can::group::kFtForce || id.receiver_or_group == can::group::kFtTorque)) {
         const auto r = can::decode_ft_reply(f);
         if (!r.ok()) return count_bad(r.status);
         const bool is_force = r.value.quantity == can::FtQuantity::kForce;
-        const std::uint32_t bit = is_force ? 0x10u : 0x20u;
-        if (have & bit) return count_unexpected();
+        if (!admit(w, is_force ? 4 : 5, f)) return;
         (is_force ? force : moment) = can::ft_value<S>(r.value);
-        have |= bit;
       } else {
         count_unexpected();
       }
     };
-    collect(want, have, [&](const can::CanFrame& f) {
+    const auto timed_take = [&](const can::CanFrame& f) {
       const std::uint32_t t0 = stamp();
       take(f);
       out.profile[TickPart::kDecode] += since(t0);
-    });
-    if (!sent || (have & want) != want) {
-      if (sent) ++counters_.late_windows;
+    };
+    const int used = collect(want, w.have, timed_take);
+    if ((w.have & want) == want) linger(kMaxFramesPerWait - used, timed_take);  // only a window that completed
+    const std::uint32_t have = w.have;
+    if (!sent || (have & want) != want || w.conflict) {
+      if (sent && (have & want) != want) ++counters_.late_windows;
+      if (w.conflict) ++counters_.conflict_ticks;
       for (int k = 0; k < 4; ++k)
         if (!(have & (1u << k))) ++counters_.missing_position;
       if (ft) counters_.missing_ft += ((have & 0x10u) ? 0 : 1) + ((have & 0x20u) ? 0 : 1);
       miss(out);
       return out;
     }
-    missed_ = 0;
     std::uint32_t t0 = stamp();
     out.q = units_.counts_to_joint(counts);
+    if (!plausible(out.q)) {
+      ++counters_.implausible_ticks;
+      out.q.setZero();
+      miss(out);
+      return out;
+    }
+    missed_ = 0;
+    q_last_ = out.q;
+    have_sample_ = true;
     vel_.update(out.q, since_sample_);
     since_sample_ = 0;
     out.dq = vel_.velocity();
@@ -414,17 +452,42 @@ class WamBusMaster {
   std::uint32_t stamp() { return prof_ ? prof_->cycles() : 0u; }
   std::uint32_t since(std::uint32_t t0) { return prof_ ? (prof_->cycles() - t0) & prof_mask_ : 0u; }
 
-  // A position reply (group 3) into counts/have (bit k: puck k+1); a duplicate or a malformed
-  // reply is counted instead.
-  void take_position(const can::CanFrame& f, std::array<std::int32_t, 4>& counts, std::uint32_t& have) {
+  // One request's replies: bit k of `have` for reply slot k (0–3 pucks 1–4, 4 F/T force, 5 F/T
+  // torque), the frame each slot was answered with, and whether a slot was answered twice with
+  // different frames (then nobody can tell which of the two is this request's answer).
+  struct Window {
+    std::uint32_t have = 0;
+    bool conflict = false;
+    std::array<can::CanFrame, 6> first{};
+  };
+  // Whether f is slot k's reply (its first in this window); a second one is counted: a copy of
+  // the first as a duplicate, anything else as a conflict.
+  bool admit(Window& w, int k, const can::CanFrame& f) {
+    const std::uint32_t bit = 1u << k;
+    const auto i = static_cast<std::size_t>(k);
+    if (w.have & bit) {
+      if (f == w.first[i]) {
+        ++counters_.duplicate_replies;
+      } else {
+        ++counters_.conflicting_replies;
+        w.conflict = true;
+      }
+      return false;
+    }
+    w.first[i] = f;
+    w.have |= bit;
+    return true;
+  }
+
+  // A position reply (group 3) into counts (slot k: puck k+1); a malformed reply is counted
+  // instead, a second one from the same puck as admit() says.
+  void take_position(const can::CanFrame& f, std::array<std::int32_t, 4>& counts, Window& w) {
     const can::IdFields id = can::decode_id(f.id);
     if (!id.is_group || id.receiver_or_group != can::group::kPosition) return count_unexpected();
     const auto p = can::decode_position_reply(f);
     if (!p.ok()) return count_bad(p.status);
-    const auto k = static_cast<std::size_t>(p.value.sender - 1);
-    if (have & (1u << k)) return count_unexpected();  // a duplicate
-    counts[k] = p.value.motor_counts;
-    have |= 1u << k;
+    if (!admit(w, p.value.sender - 1, f)) return;
+    counts[static_cast<std::size_t>(p.value.sender - 1)] = p.value.motor_counts;
   }
   void count_unexpected() { ++counters_.unexpected_frames; }
 
@@ -432,27 +495,53 @@ class WamBusMaster {
   // from now, on the clock) has closed; each frame goes to `handle`. Bounded in time with a
   // clock (without one, each receive waits at most reply_timeout_us) and in frames: at most
   // kMaxFramesPerWait per call.
+  // Returns how many receives it made (at most kMaxFramesPerWait).
   template <typename Handler>
-  void collect(std::uint32_t want, std::uint32_t& have, Handler&& handle) {
+  int collect(std::uint32_t want, std::uint32_t& have, Handler&& handle) {
     const std::uint32_t t0 = clock_ ? clock_->now_us() : 0u;
-    for (int n = 0; n < kMaxFramesPerWait && (have & want) != want; ++n) {
+    int n = 0;
+    while (n < kMaxFramesPerWait && (have & want) != want) {
       std::uint32_t wait = cfg_.reply_timeout_us;
       if (clock_) {
         const std::uint32_t spent = clock_->now_us() - t0;
-        if (spent >= wait) return;  // the window is closed
+        if (spent >= wait) return n;  // the window is closed
         wait -= spent;
       }
       can::CanFrame f;
-      const can::CanStatus st = bus_.receive(f, wait);
-      if (st == can::CanStatus::kTimeout) return;
-      if (st != can::CanStatus::kOk) {
-        ++counters_.malformed_frames;  // error frames and backend failures
-        continue;
-      }
-      ++counters_.frames_received;
-      if (count_bits_) counters_.shutdown_bits += can::frame_bits_worst_case(f.dlc);
-      handle(f);
+      ++n;
+      const Rx rx = take_one(f, wait);
+      if (rx == Rx::kNothing) return n;
+      if (rx == Rx::kFrame) handle(f);
     }
+    return n;
+  }
+
+  // After a window that completed: the frames already received when the last expected reply came
+  // (at most `budget`), read without waiting, so that a second reply from a node that is already
+  // in the receive queue is seen before the tick computes (Window::conflict). (After a window
+  // that closed incomplete nothing more is taken: what comes now is late.)
+  template <typename Handler>
+  void linger(int budget, Handler&& handle) {
+    for (int n = 0; n < budget; ++n) {
+      can::CanFrame f;
+      const Rx rx = take_one(f, 0);
+      if (rx == Rx::kNothing) return;
+      if (rx == Rx::kFrame) handle(f);
+    }
+  }
+
+  enum class Rx : std::uint8_t { kFrame, kNothing, kError };
+  // One receive, counted: a frame, nothing within wait_us, or an error frame or backend failure.
+  Rx take_one(can::CanFrame& f, std::uint32_t wait_us) {
+    const can::CanStatus st = bus_.receive(f, wait_us);
+    if (st == can::CanStatus::kTimeout) return Rx::kNothing;
+    if (st != can::CanStatus::kOk) {
+      ++counters_.malformed_frames;  // error frames and backend failures
+      return Rx::kError;
+    }
+    ++counters_.frames_received;
+    if (count_bits_) counters_.shutdown_bits += can::frame_bits_worst_case(f.dlc);
+    return Rx::kFrame;
   }
 
   // GET one property of one node; waits for its reply to group 6.
@@ -541,6 +630,18 @@ class WamBusMaster {
     return can::encode_packed_torques(std::array<std::int16_t, 4>{}, can::group::kLowerWam, t_id_).value;
   }
 
+  // Every joint within max_joint_speed_rad_s of the last sample, over the periods since it (and a
+  // count's worth of quantisation); true without a sample yet.
+  bool plausible(const Vec<S, Q>& q) const {
+    if (!have_sample_) return true;
+    const S reach = max_step_ * static_cast<S>(since_sample_ == 0u ? 1u : since_sample_) + sc<S>(1e-4);
+    for (int j = 0; j < Q; ++j) {
+      const S d = q(j) - q_last_(j);
+      if (!(d <= reach && d >= -reach)) return false;  // NaN is not plausible either
+    }
+    return true;
+  }
+
   void miss(MasterTick<S>& out) {
     ++missed_;
     if (missed_ == 1) {
@@ -564,6 +665,9 @@ class WamBusMaster {
   BusMasterConfig cfg_;
   Clock* clock_ = nullptr;
   std::uint32_t since_sample_ = 0;  // periods since the velocity estimate's last sample
+  Vec<S, Q> q_last_ = Vec<S, Q>::Zero();  // that sample
+  bool have_sample_ = false;
+  S max_step_ = S(0);               // max_joint_speed_rad_s × period
   bool count_bits_ = false;         // in shutdown(): its frames' bits are counted apart
   bool torque_mode_sent_ = false;   // MODE = TORQUE went out once (activate())
   can::PuckConversion<S> units_;
