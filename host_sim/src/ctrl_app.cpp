@@ -69,7 +69,7 @@ Deadlines: a tick whose replies are late holds the last torque once, then comman
 after --max-missed such ticks in a row the pucks go IDLE and the run stops. SIGINT/SIGTERM end
 the run the same clean way (zero torque, IDLE).
 
-Exit status: 0 the task ran to the end, 1 the run stopped early (deadlines, interrupted, no
+Exit status: 0 the task ran to the end, 1 the run stopped early (deadlines, a bus fault, interrupted, no
 start, no contact found), 2 bad usage (unknown option, bad value, unwritable output directory,
 a task that cannot be planned), 3 the CAN interface cannot be used, 4 the arm did not answer at
 start-up (the message says which node and step).
@@ -404,6 +404,7 @@ void run_with(BusRecorder& bus, const CtrlOptions& o, std::ostream* csv, const s
   r->sequence = a->sequence().result();
   r->counters = a->master_counters();
   r->stopped_by_master = r->end == app::AppEnd::kDeadlineStop;
+  r->bus_fault = r->end == app::AppEnd::kBusFault;
   r->interrupted = r->end == app::AppEnd::kIdleCommand;
   r->ticks_planned = o.sequence.path_only ? std::lround(o.task.duration_s * o.rate_hz) + 1 : 0;
   r->tx = bus.sent();
@@ -459,6 +460,7 @@ void write_ctrl_summary_json(std::ostream& os, const CtrlOptions& o, const CtrlR
       "  \"ticks_planned\": %ld,\n  \"ticks\": %ld,\n  \"complete_ticks\": %ld,\n  \"held_ticks\": %ld,\n"
       "  \"zero_torque_ticks\": %ld,\n  \"idle_stops\": %ld,\n  \"missing_position\": %ld,\n  \"missing_ft\": %ld,\n"
       "  \"unexpected_frames\": %ld,\n  \"malformed_frames\": %ld,\n  \"send_failures\": %ld,\n"
+      "  \"duplicate_replies\": %ld,\n  \"conflict_ticks\": %ld,\n  \"bus_fault_stops\": %ld,\n"
       "  \"stopped_by_master\": %s,\n  \"interrupted\": %s,\n"
       "  \"period_us\": %s,\n  \"jitter_us\": %s,\n  \"work_us\": %s,\n  \"late_us\": %s,\n"
       "  \"missed_deadlines\": %ld,\n  \"overruns\": %ld,\n"
@@ -472,7 +474,7 @@ void write_ctrl_summary_json(std::ostream& os, const CtrlOptions& o, const CtrlR
       o.sequence.path_only ? "path" : "full", app::app_end_name(r.end), r.app.phase_changes, r.app.telemetry_frames,
       r.app.ticks, r.ticks_planned, c.ticks, c.complete_ticks,
       c.held_ticks, c.zero_torque_ticks, c.idle_stops, c.missing_position, c.missing_ft, c.unexpected_frames,
-      c.malformed_frames, c.send_failures, r.stopped_by_master ? "true" : "false", r.interrupted ? "true" : "false",
+      c.malformed_frames, c.send_failures, c.duplicate_replies, c.conflict_ticks, c.bus_fault_stops, r.stopped_by_master ? "true" : "false", r.interrupted ? "true" : "false",
       pct_json(r.period_us).c_str(), pct_json(r.jitter_us).c_str(), pct_json(r.work_us).c_str(),
       pct_json(r.late_us).c_str(), r.missed_deadlines, r.overruns, r.startup_frames, r.tx.frames, r.rx.frames,
       r.tx.bits_worst_case + r.rx.bits_worst_case, r.tx.bits_unstuffed + r.rx.bits_unstuffed, r.frames_per_tick,

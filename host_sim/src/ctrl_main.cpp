@@ -141,6 +141,12 @@ int main(int argc, char** argv) {
     std::cerr << "wam-ctrl: interrupted: zero torque and MODE = IDLE sent\n";
     return 1;
   }
+  if (r.bus_fault) {
+    std::cerr << "wam-ctrl: " << wam::app::app_end_name(r.end)
+              << "; zero torque and MODE = IDLE were attempted (the pucks' watchdog idles them if the bus is off); "
+                 "only a new start runs the arm again\n";
+    return 1;
+  }
   if (r.end != wam::app::AppEnd::kDone && r.end != wam::app::AppEnd::kDeadlineStop) {
     std::cerr << "wam-ctrl: " << wam::app::app_end_name(r.end) << "; the pucks are IDLE\n";
     return 1;

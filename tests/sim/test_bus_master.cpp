@@ -355,6 +355,74 @@ TEST(BusMaster, APositionNoJointCanReachHoldsTheTick) {
   EXPECT_EQ(s.master->counters().implausible_ticks, slow.max_missed_ticks);
 }
 
+// Issue 14, item 2: bus-off and error-passive stop the task and are reported; recovery is a new
+// start. Error-passive: frames still flow, so the zero torque and IDLE reach the pucks.
+TEST(BusMaster, ErrorPassiveStopsTheTaskAndOnlyANewStartRunsItAgain) {
+  Rig r;
+  ASSERT_TRUE(r.start().ok());
+  for (int k = 0; k < 20; ++k) ASSERT_TRUE(r.tick(k * 0.001).ran);
+  NodeFaults nf;
+  nf.error_passive = TimeWindow{0.020, 0.030};
+  r.bus.set_node_faults(r.host, nf);
+  r.bus.set_time(0.020);
+  EXPECT_FALSE(r.tick(0.020).ran);
+  EXPECT_EQ(r.master->state(), WamBusMaster<double>::State::kStopped);
+  EXPECT_EQ(r.master->stop_reason(), app::MasterStop::kBusFault);
+  EXPECT_EQ(r.master->counters().bus_fault_stops, 1);
+  EXPECT_EQ(r.master->bus_fault_status().state, can::CanErrorState::kPassive);
+  r.wam->poll();
+  for (int p = 1; p <= 4; ++p) EXPECT_EQ(r.wam->motor_mode(p), can::MotorMode::kIdle) << p;
+  EXPECT_TRUE(r.wam->held_joint_torque().isZero());
+  // Stopped: no tick, no activation without a new start-up, not even once the bus is back.
+  r.bus.set_time(0.031);
+  EXPECT_FALSE(r.tick(0.031).ran);
+  EXPECT_FALSE(r.master->activate().ok());
+  ASSERT_TRUE(r.master->startup().ok());
+  EXPECT_EQ(r.master->stop_reason(), app::MasterStop::kNone);
+  ASSERT_TRUE(r.master->activate().ok());
+  EXPECT_TRUE(r.tick(0.032).ran);
+}
+
+// Bus-off: nothing gets out (the pucks' own watchdog idles them); a bus-off that is over again by
+// the next tick (automatic recovery after 128 × 11 recessive bits) stops it all the same.
+TEST(BusMaster, BusOffStopsTheTaskEvenWhenItIsOverByTheNextTick) {
+  for (const bool over : {false, true}) {
+    Rig r;
+    ASSERT_TRUE(r.start().ok());
+    for (int k = 0; k < 20; ++k) ASSERT_TRUE(r.tick(k * 0.001).ran);
+    NodeFaults nf;
+    nf.bus_off = over ? TimeWindow{0.0195, 0.0199} : TimeWindow{0.0195, 1.0};
+    r.bus.set_node_faults(r.host, nf);
+    r.bus.set_time(0.0195);
+    if (over) r.bus.set_time(0.0199);
+    EXPECT_EQ(r.host.controller_status().state, over ? can::CanErrorState::kActive : can::CanErrorState::kBusOff);
+    r.wam->poll();  // the last torque frame, sent before the bus-off
+    const long torque_frames = r.wam->counters().torque_frames;
+    EXPECT_FALSE(r.tick(0.020).ran);
+    EXPECT_EQ(r.master->stop_reason(), app::MasterStop::kBusFault) << over;
+    r.wam->poll();
+    if (!over) {
+      EXPECT_EQ(r.wam->counters().torque_frames, torque_frames);  // nothing got out
+      r.wam->advance(0.06);
+      EXPECT_TRUE(r.wam->faults().watchdog_latched);
+    }
+    for (int p = 1; p <= 4; ++p) EXPECT_EQ(r.wam->motor_mode(p), can::MotorMode::kIdle) << p;
+  }
+}
+
+// A controller already error-passive (or bus-off) at the start: no MODE = TORQUE.
+TEST(BusMaster, ActivationOntoAFailingBusIsRefused) {
+  Rig r;
+  ASSERT_TRUE(r.master->startup().ok());
+  NodeFaults nf;
+  nf.error_passive = TimeWindow{0.0, 1.0};
+  r.bus.set_node_faults(r.host, nf);
+  const app::StartupReport act = r.master->activate();
+  EXPECT_FALSE(act.ok());
+  EXPECT_EQ(act.failed_step, StartupStep::kSend);
+  for (int p = 1; p <= 4; ++p) EXPECT_EQ(r.wam->motor_mode(p), can::MotorMode::kIdle);
+}
+
 // With a clock, a request's replies have one window in all: a stream of frames that are not the
 // answer cannot keep the master waiting frame after frame (64 of them, 64 timeouts, before).
 TEST(BusMaster, TheReplyWindowIsBoundedInTimeNotInFrames) {

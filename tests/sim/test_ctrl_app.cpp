@@ -287,6 +287,48 @@ TEST(ContactAppPorts, AnOverrunOfMaxLatePeriodsStopsTheTaskSafely) {
       << console.log;
 }
 
+// Issue 14, item 2: the controller going bus-off mid-task ends it (AppEnd::kBusFault), says so,
+// and the arm ends IDLE; the same application run again is a new start and runs the task.
+TEST(ContactAppPorts, ABusOffEndsTheTaskAndANewRunStartsAgain) {
+  Loop l;
+  ScriptedTicks ticks;
+  NoClock clock;
+  ScriptedConsole console;
+  console.script = {{1, app::Command::kStart}};
+  app::AppConfig ac;
+  ac.sequence.path_only = true;
+  ac.task.duration_s = 0.3;
+  ac.lockstep = true;
+  NodeFaults nf;
+  nf.bus_off = TimeWindow{1.0, 2.0};
+  l.bus.set_node_faults(l.host, nf);
+  bool off = false;
+  l.bus.set_idle_hook([&] {
+    l.server->step(0.0);
+    if (!off && l.server->wam().counters().torque_frames == 100) {  // bus-off from the 101st tick on
+      l.bus.set_time(1.0);
+      off = true;
+    }
+  });
+  app::ContactApp<float> a(l.host, ticks, clock, console, ac);
+  EXPECT_EQ(a.run(nullptr), app::AppEnd::kBusFault);
+  EXPECT_EQ(a.counters().ticks, 101);
+  EXPECT_EQ(a.master_counters().bus_fault_stops, 1);
+  for (const char* line : {"wam-app: bus fault: the CAN controller went error-passive or bus-off",
+                           "wam-app: the CAN controller was bus-off (0 error-passive, 1 bus-off entries): only a new start "
+                           "runs the arm again"})
+    EXPECT_NE(console.log.find(line), std::string::npos) << line << "\n" << console.log;
+  // Nothing got out: the pucks' own watchdog idles them.
+  l.server->step(0.0);
+  EXPECT_EQ(l.server->wam().counters().torque_frames, 100);
+  // A new run (start-up, the start command, TORQUE) once the bus is back.
+  l.bus.set_time(2.0);
+  console.polls = 0;
+  console.script = {{1, app::Command::kStart}};
+  EXPECT_EQ(a.run(nullptr), app::AppEnd::kDone) << console.log;
+  EXPECT_EQ(a.master_counters().bus_fault_stops, 1);
+}
+
 TEST(ContactAppPorts, ConsoleCommandsStatusUnknownAndIdleMidTask) {
   Loop l;
   ScriptedTicks ticks;

@@ -16,7 +16,8 @@
 //      the sequence's reference → the master's tick (GET P, GET FT while force is in use, the
 //      core, one packed-torque frame) → the sequence's touch-down and phase checks;
 //   5. the end: the task done and `idle_when_done`, an idle command, the master's deadline stop
-//      (missing replies), or missed deadlines of the pacing: zero torque, MODE = IDLE.
+//      (missing replies) or bus-fault stop (the controller error-passive or bus-off: recovery
+//      is a new run), or missed deadlines of the pacing: zero torque, MODE = IDLE.
 // Telemetry: a line at every phase change and once a second; the same on the bus (timing
 // report once a second, phase report at each phase change: timing_report.h).
 #pragma once
@@ -163,6 +164,7 @@ enum class AppEnd : std::uint8_t {
   kStartupFailed,   // the arm did not start up
   kNoStart,         // no start command came (or an idle command did first)
   kActivateFailed,  // reading the pose or MODE = TORQUE failed
+  kBusFault,        // the master stopped: the CAN controller went error-passive or bus-off
 };
 
 constexpr const char* app_end_name(AppEnd e) noexcept {
@@ -177,6 +179,7 @@ constexpr const char* app_end_name(AppEnd e) noexcept {
     case AppEnd::kStartupFailed: return "the arm did not start up";
     case AppEnd::kNoStart: return "no start command";
     case AppEnd::kActivateFailed: return "MODE = TORQUE or the first position read failed";
+    case AppEnd::kBusFault: return "bus fault: the CAN controller went error-passive or bus-off";
   }
   return "?";
 }
@@ -335,7 +338,7 @@ class ContactApp {
       sec_sum += work;
       ++sec_ticks;
       if (master_.state() != WamBusMaster<S>::State::kRunning) {
-        end_ = AppEnd::kDeadlineStop;
+        end_ = master_.stop_reason() == MasterStop::kBusFault ? AppEnd::kBusFault : AppEnd::kDeadlineStop;
         break;
       }
       // The phase changed (touch-down, the phase's end): say so; the task's last tick ends here.
@@ -371,6 +374,13 @@ class ContactApp {
       l << "wam-app: " << app_end_name(end_) << "; zero torque and MODE = IDLE sent; " << counters_.ticks << " ticks, "
         << master_.counters().complete_ticks << " complete, " << master_.counters().held_ticks << " held, "
         << counters_.missed_deadlines << " missed deadlines";
+      say(l);
+    }
+    if (end_ == AppEnd::kBusFault) {
+      const can::CanControllerStatus& b = master_.bus_fault_status();
+      Line l;
+      l << "wam-app: the CAN controller was " << can::can_error_state_name(b.state) << " (" << static_cast<long>(b.passive_events)
+        << " error-passive, " << static_cast<long>(b.bus_off_events) << " bus-off entries): only a new start runs the arm again";
       say(l);
     }
     report_profile("force-law", profile_force_);

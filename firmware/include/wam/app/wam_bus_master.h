@@ -36,6 +36,11 @@
 //   What no rule can catch: a late reply that arrives inside a later tick's window while that
 //   tick's own reply from the same node is lost or later still — it is one plausible reply
 //   from the right sender (the fault campaign measures how often: README, Fault campaign).
+// Bus faults: a controller that is error-passive or bus-off (CanTransport::controller_status),
+// or that became either since MODE = TORQUE, or a send refused with kBusOff, stops the task at
+// once: no torque computed, zero torque and MODE = IDLE sent (best effort: a bus-off
+// controller sends nothing, the pucks' own torque watchdog idles them), state kStopped, stop
+// reason kBusFault. Recovery is a new start: startup() again, then activate().
 #pragma once
 
 #include <array>
@@ -116,8 +121,23 @@ struct BusMasterCounters {
   long duplicate_replies = 0;     // a second copy of a node's reply, byte for byte, in one window (ignored)
   long conflicting_replies = 0;   // a second, different reply from a node in one window
   long conflict_ticks = 0;        // ticks held because of them (the master cannot tell which is this tick's)
+  long bus_fault_stops = 0;       // stops because the controller went error-passive or bus-off
   long implausible_ticks = 0;     // ticks held because a position moved faster than max_joint_speed_rad_s
 };
+
+// Why the master stopped (state kStopped).
+enum class MasterStop : std::uint8_t { kNone, kShutdown, kMissedReplies, kBusFault, kFailedStart };
+
+constexpr const char* master_stop_name(MasterStop r) noexcept {
+  switch (r) {
+    case MasterStop::kNone: return "not stopped";
+    case MasterStop::kShutdown: return "shut down";
+    case MasterStop::kMissedReplies: return "replies missing for max_missed_ticks ticks";
+    case MasterStop::kBusFault: return "the CAN controller went error-passive or bus-off";
+    case MasterStop::kFailedStart: return "start-up or activation failed";
+  }
+  return "?";
+}
 
 template <typename S>
 struct MasterTick {
@@ -210,6 +230,7 @@ class WamBusMaster {
     if (!set_group(can::group::kAllWamPucks, mode_id_, static_cast<std::int32_t>(can::MotorMode::kIdle)))
       return fail(r, StartupStep::kSetMode, 0, can::ProtocolStatus::kOk);
     state_ = State::kReady;
+    stop_reason_ = MasterStop::kNone;  // a new start after any stop
     return r;
   }
 
@@ -241,6 +262,13 @@ class WamBusMaster {
       return r;
     }
     const std::uint8_t required[] = {can::node::kPuck1, can::node::kPuck2, can::node::kPuck3, can::node::kPuck4};
+    // Not onto a failing bus: error-passive or bus-off now refuses the start.
+    bus_base_ = bus_.controller_status();
+    bus_off_sent_ = false;
+    if (worse_than_warning(bus_base_.state)) {
+      r.failed_step = StartupStep::kSend;
+      return r;
+    }
     torque_mode_sent_ = true;
     bool ok = set_group(can::group::kAllWamPucks, mode_id_, static_cast<std::int32_t>(can::MotorMode::kTorque));
     std::uint8_t bad = 0;
@@ -254,6 +282,7 @@ class WamBusMaster {
     }
     if (!ok) {
       // Some pucks may be in TORQUE now: the whole stop, IDLE read back, not a single frame.
+      stop_reason_ = MasterStop::kFailedStart;
       shutdown();
       return fail(r, StartupStep::kSetMode, bad, can::ProtocolStatus::kOk);
     }
@@ -288,7 +317,9 @@ class WamBusMaster {
     // window (or anything else) is drained before the requests go out. (The protocol carries no
     // sequence number: a reply a whole period late that lands between this drain and the request
     // cannot be told from a fresh one by its content; see the header for what the window does.)
+    if (!bus_ok()) return bus_stop(out);
     drain();
+    if (!bus_ok()) return bus_stop(out);
     // Requests: positions from the WAM group, then the F/T sensor.
     const bool ft = sense_ft_;
     bool sent = send(can::encode_get_position(p_id_).value);
@@ -321,6 +352,7 @@ class WamBusMaster {
     };
     const int used = collect(want, w.have, timed_take);
     if ((w.have & want) == want) linger(kMaxFramesPerWait - used, timed_take);  // only a window that completed
+    if (!bus_ok()) return bus_stop(out);
     const std::uint32_t have = w.have;
     if (!sent || (have & want) != want || w.conflict) {
       if (sent && (have & want) != want) ++counters_.late_windows;
@@ -403,10 +435,16 @@ class WamBusMaster {
     ++(confirmed ? counters_.idle_confirmed : counters_.idle_unconfirmed);
     counters_.shutdown_frames += counters_.frames_sent + counters_.frames_received - f0;
     state_ = State::kStopped;
+    if (stop_reason_ == MasterStop::kNone) stop_reason_ = MasterStop::kShutdown;
     return confirmed;
   }
 
   State state() const { return state_; }
+  // Why it stopped (kNone while not stopped); the first reason stands (a deadline or bus-fault
+  // stop stays one through the shutdown that follows).
+  MasterStop stop_reason() const { return stop_reason_; }
+  // The controller's status when the bus-fault stop happened.
+  const can::CanControllerStatus& bus_fault_status() const { return bus_fault_status_; }
   const BusMasterCounters& counters() const { return counters_; }
   const can::PuckConversion<S>& units() const { return units_; }
 
@@ -422,12 +460,15 @@ class WamBusMaster {
     r.node = node;
     r.protocol = st;
     state_ = State::kStopped;
+    if (stop_reason_ == MasterStop::kNone) stop_reason_ = MasterStop::kFailedStart;
     return r;
   }
 
   bool send(const can::CanFrame& f) {
-    if (bus_.send(f) != can::CanStatus::kOk) {
+    const can::CanStatus st = bus_.send(f);
+    if (st != can::CanStatus::kOk) {
       ++counters_.send_failures;
+      if (st == can::CanStatus::kBusOff) bus_off_sent_ = true;
       return false;
     }
     ++counters_.frames_sent;
@@ -642,6 +683,32 @@ class WamBusMaster {
     return true;
   }
 
+  static constexpr bool worse_than_warning(can::CanErrorState st) {
+    return static_cast<std::uint8_t>(st) >= static_cast<std::uint8_t>(can::CanErrorState::kPassive);
+  }
+  // ISO 11898-1 fault confinement: error-passive means one of the controller's error counters
+  // passed 127 (frames are failing on the bus), bus-off that it left the bus. Either now, or an
+  // entry into either since activate(), or a send refused with kBusOff: the bus is not fit to
+  // close a force loop over, even if it has recovered since.
+  bool bus_ok() const {
+    const can::CanControllerStatus s = bus_.controller_status();
+    return !bus_off_sent_ && !worse_than_warning(s.state) && s.passive_events == bus_base_.passive_events &&
+           s.bus_off_events == bus_base_.bus_off_events;
+  }
+  // The bus-fault stop: nothing computed, zero torque and MODE = IDLE sent (best effort), stopped
+  // until a new start-up.
+  MasterTick<S>& bus_stop(MasterTick<S>& out) {
+    ++counters_.bus_fault_stops;
+    bus_fault_status_ = bus_.controller_status();
+    last_torque_ = zero_torque_frame();
+    send(last_torque_);
+    set_group(can::group::kAllWamPucks, mode_id_, static_cast<std::int32_t>(can::MotorMode::kIdle));
+    state_ = State::kStopped;
+    stop_reason_ = MasterStop::kBusFault;
+    out.ran = false;
+    return out;
+  }
+
   void miss(MasterTick<S>& out) {
     ++missed_;
     if (missed_ == 1) {
@@ -655,6 +722,7 @@ class WamBusMaster {
         ++counters_.idle_stops;
         set_group(can::group::kAllWamPucks, mode_id_, static_cast<std::int32_t>(can::MotorMode::kIdle));
         state_ = State::kStopped;
+        stop_reason_ = MasterStop::kMissedReplies;
       }
     }
     out.ran = false;
@@ -670,6 +738,10 @@ class WamBusMaster {
   S max_step_ = S(0);               // max_joint_speed_rad_s × period
   bool count_bits_ = false;         // in shutdown(): its frames' bits are counted apart
   bool torque_mode_sent_ = false;   // MODE = TORQUE went out once (activate())
+  bool bus_off_sent_ = false;       // a send was refused with kBusOff since activate()
+  can::CanControllerStatus bus_base_;          // the controller's status at activate()
+  can::CanControllerStatus bus_fault_status_;  // ... and at the bus-fault stop
+  MasterStop stop_reason_ = MasterStop::kNone;
   can::PuckConversion<S> units_;
   VelocityEstimator<S, Q> vel_;
   State state_ = State::kUninitialised;

@@ -61,6 +61,7 @@ struct CtrlResult {
   app::BusMasterCounters counters;
   long ticks_planned = 0;           // path only: the path's ticks (duration × rate + 1); else 0
   bool stopped_by_master = false;   // the master's deadline stop (max missed ticks)
+  bool bus_fault = false;           // the master's bus-fault stop (controller error-passive or bus-off)
   bool interrupted = false;         // SIGINT/SIGTERM (stop flag), or 'idle' typed
   // Timing, microseconds: tick start to tick start, |that − period|, the work of one tick,
   // and how late each tick started after its scheduled time (real time only for the first two).
