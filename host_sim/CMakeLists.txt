@@ -32,6 +32,7 @@ add_library(wam_sim STATIC
   src/controllers.cpp
   src/experiment.cpp
   src/cli.cpp
+  src/fault_plan.cpp
   src/virtual_wam.cpp
   src/can_server.cpp
 )

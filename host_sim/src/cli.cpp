@@ -117,7 +117,7 @@ e.g. wam-ctrl, and --controller/--compare do not apply):
   --silent-after S      a broken link: after S seconds of the virtual WAM's time it answers
                         nothing more (it still hears, logs and obeys), as when the line from
                         the arm to the master breaks
-
+)" + fault_spec_help() + R"(
 Output:
   --out DIR             output directory (default out/wam-sim; created if missing)
   --no-log              do not write log.csv
@@ -171,7 +171,7 @@ bool parse_cli(const std::vector<std::string>& args, CliOptions* o, std::string*
                      "--noise", "--ripple", "--ripple-periods", "--coulomb", "--viscous", "--mass-scale",
                      "--rotor-scale", "--model-rotor-scale", "--payload", "--model-payload", "--elbow-mass",
                      "--model-elbow-mass", "--ft-noise", "--sensor-delay", "--velocity-cutoff", "--out", "--can", "--slcan",
-                     "--time", "--wait", "--sequence", "--candump", "--silent-after"},
+                     "--time", "--wait", "--sequence", "--candump", "--silent-after", "--fault"},
                     error))
       return false;
     const std::string& v = args[i];
@@ -281,6 +281,9 @@ bool parse_cli(const std::vector<std::string>& args, CliOptions* o, std::string*
       serve_only = a;
       if (!to_double(v, &d) || d < 0.0 || d > 86400.0) return bad_value("expected seconds within [0, 86400]");
       o->silent_after_s = d;
+    } else if (a == "--fault") {
+      serve_only = a;
+      if (!parse_fault_spec(v, &o->faults, error)) return false;
     }
   }
   if (duration > 0.0) c.task.duration_s = duration;  // whichever order --task and --duration came in
@@ -290,6 +293,10 @@ bool parse_cli(const std::vector<std::string>& args, CliOptions* o, std::string*
     return bad("option '" + can_only + "' needs --can IFACE (or --slcan SPEC)");
   if (!o->membus && !membus_only.empty()) return bad("option '" + membus_only + "' needs --membus");
   if (buses == 0 && !serve_only.empty()) return bad("option '" + serve_only + "' needs --can, --slcan or --membus");
+  if (o->faults.targets_master() && !o->membus)
+    return bad("--fault: bus-off=master and error-passive=master need --membus (on a CAN interface the master's "
+               "controller is the other process's)");
+  o->faults.bus.period_s = 1.0 / c.control_rate_hz;  // delay-ticks: control periods
   if (o->membus && o->compare) return bad("--compare runs the simulator's controllers; it does not go with --membus");
   if (c.use_float && c.use_fixed) return bad("--float and --fixed exclude each other (one scalar for the core)");
   if ((!o->can_iface.empty() || !o->slcan.empty()) && o->compare)

@@ -16,6 +16,7 @@
 #include "wam/sim/can_server.h"
 #include "wam/sim/cli.h"
 #include "wam/sim/ctrl_app.h"
+#include "wam/sim/fault_plan.h"
 #include "wam/sim/memory_bus.h"
 #include "wam/sim/slcan_port.h"
 #include "wam/sim/socketcan.h"
@@ -165,6 +166,18 @@ struct WamSide {
   }
 };
 
+// summary.json's "faults" object: what --fault threw and what the bus counted of it.
+std::string faults_json(const CliOptions& o, const BusCounters& k, long puck_resets) {
+  char b[900];
+  std::snprintf(b, sizeof b,
+                "  \"faults\": {\"plan\": \"%s\", \"dropped\": %ld, \"duplicated\": %ld, \"corrupted\": %ld, "
+                "\"delayed\": %ld, \"reordered\": %ld, \"silenced\": %ld, \"bus_off_refused\": %ld, "
+                "\"bus_off_lost\": %ld, \"babbled\": %ld, \"error_frames\": %ld, \"puck_resets\": %ld},\n",
+                describe(o.faults).c_str(), k.dropped, k.duplicated, k.corrupted, k.delayed, k.reordered, k.silenced,
+                k.bus_off_refused, k.bus_off_lost, k.babbled, k.error_frames, puck_resets);
+  return b;
+}
+
 int serve_can(const CliOptions& o, const fs::path& dir) {
   wam::can::CanStatus st = wam::can::CanStatus::kOk;
   std::string error;
@@ -186,7 +199,16 @@ int serve_can(const CliOptions& o, const fs::path& dir) {
   wam::can::CanTransport& raw_port = sock ? static_cast<wam::can::CanTransport&>(*sock) : *line;
   WamSide side(raw_port, bus_name);
   if (!side.open_dump(o)) return 2;
-  wam::can::CanTransport& port = side.sil;
+  // --fault: an in-memory bus of two nodes between the interface and the virtual WAM.
+  std::unique_ptr<FaultBridge> bridge;
+  if (o.faults.any()) {
+    bridge = std::make_unique<FaultBridge>(side.sil, o.faults, &error);
+    if (!bridge->ok()) {
+      std::cerr << "wam-sim: " << error << "\n";
+      return 2;
+    }
+  }
+  wam::can::CanTransport& port = bridge ? static_cast<wam::can::CanTransport&>(*bridge) : side.sil;
   auto wait_readable = [&](std::uint32_t us) { return sock ? sock->wait_readable(us) : line->wait_readable(us); };
   std::ofstream csv;
   if (o.write_log) {
@@ -214,6 +236,7 @@ int serve_can(const CliOptions& o, const fs::path& dir) {
   double last_frame = t0;
   long frames = 0;
   int rc = 0;
+  bool reset_done = false;
   std::string why;
   // After the master has put the arm idle, the pucks answer for a moment more (its read-back of
   // MODE), until the bus has been quiet for kGraceS.
@@ -227,6 +250,8 @@ int serve_can(const CliOptions& o, const fs::path& dir) {
       break;
     }
     const double now = monotonic_s();
+    if (bridge) bridge->set_time(srv->wam().time());
+    if (due_puck_reset(o.faults, srv->wam().time(), &reset_done)) srv->reset_puck(o.faults.reset_puck);
     srv->step(now);
     side.sil.check(srv->wam().time(), o.silent_after_s);
     const long f = srv->wam().counters().frames_received;
@@ -272,7 +297,8 @@ int serve_can(const CliOptions& o, const fs::path& dir) {
                 k.frames_received, k.sent_frames, k.torque_frames, k.torque_frames_ignored_idle, k.malformed(),
                 k.unknown_property, k.frames_not_for_us, k.watchdog_trips, sock ? sock->error_frames() : 0L);
   std::ofstream js(dir / "summary.json");
-  write_summary_json(js, o.sim, m, extra + side.json(o));
+  write_summary_json(js, o.sim, m,
+                     extra + side.json(o) + (bridge ? faults_json(o, bridge->counters(), k.puck_resets) : std::string()));
   if (!js || (o.write_log && !csv.flush()) || (side.dump.is_open() && !side.dump.flush())) {
     std::cerr << "wam-sim: writing the output in " << dir.string() << " failed\n";
     return 1;
@@ -314,8 +340,16 @@ int run_membus(const CliOptions& o, const fs::path& dir) {
     std::cerr << "wam-sim: " << error << "\n";
     return 1;
   }
-  // Lockstep in one thread: whenever the application waits on the bus, the WAM answers.
+  if (!apply_fault_plan(o.faults, bus, arm, &host, &error)) {
+    std::cerr << "wam-sim: " << error << "\n";
+    return 2;
+  }
+  // Lockstep in one thread: whenever the application waits on the bus, the WAM answers. The
+  // faults follow the WAM's time.
+  bool reset_done = false;
   bus.set_idle_hook([&] {
+    bus.set_time(srv->wam().time());
+    if (due_puck_reset(o.faults, srv->wam().time(), &reset_done)) srv->reset_puck(o.faults.reset_puck);
     srv->step(0.0);
     side.sil.check(srv->wam().time(), o.silent_after_s);
   });
@@ -354,7 +388,9 @@ int run_membus(const CliOptions& o, const fs::path& dir) {
                 k.held_ticks, k.zero_torque_ticks, r.app.missed_deadlines, r.app.phase_changes,
                 srv->path_scored() ? "true" : "false", srv->wam().counters().torque_frames);
   std::ofstream js(dir / "summary.json");
-  write_summary_json(js, o.sim, m, extra + side.json(o));
+  write_summary_json(js, o.sim, m,
+                     extra + side.json(o) +
+                         (o.faults.any() ? faults_json(o, bus.counters(), srv->wam().counters().puck_resets) : std::string()));
   if (!js || (o.write_log && (!csv.flush() || !ctrl_csv.flush())) || (side.dump.is_open() && !side.dump.flush())) {
     std::cerr << "wam-sim: writing the output in " << dir.string() << " failed\n";
     return 1;

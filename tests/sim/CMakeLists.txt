@@ -69,3 +69,7 @@ target_link_libraries(test_slcan PRIVATE wam::sim)
 add_test(NAME slcan_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slcan_cli.sh $<TARGET_FILE:wam-sim> $<TARGET_FILE:wam-ctrl>
   ${CMAKE_CURRENT_BINARY_DIR}/slcan_cli)
 set_tests_properties(slcan_cli PROPERTIES LABELS "sim;can;slcan;hil;cli" TIMEOUT 600 COST 5)
+
+# The fault plan (wam-sim --fault) and the bridge that throws it over vcan.
+wam_test(test_fault_plan LABELS sim can cli)
+target_link_libraries(test_fault_plan PRIVATE wam::sim)

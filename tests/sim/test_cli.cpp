@@ -147,7 +147,8 @@ TEST(Cli, HelpStopsParsingAndListsEveryOption) {
                            "--coulomb", "--viscous", "--mass-scale", "--rotor-scale", "--payload", "--model-payload",
                            "--ft-noise", "--no-quantise", "--sensor-delay", "--velocity-cutoff", "--elbow-mass",
                            "--model-elbow-mass", "--model-rotor-scale", "--out", "--no-log", "--progress",
-                           "--no-progress", "--quiet", "--help", "--can", "--slcan", "--time", "--wait"})
+                           "--no-progress", "--quiet", "--help", "--can", "--slcan", "--time", "--wait", "--fault",
+                           "drop=P", "delay-ticks=", "silence-at=", "bus-off=arm|master", "reset-puck=", "babble-id="})
     EXPECT_NE(u.find(flag), std::string::npos) << flag;
 }
 
@@ -207,6 +208,13 @@ TEST(Cli, RejectsBadFlagsAndValues) {
       {{"--silent-after", "1"}, "needs --can, --slcan or --membus"},
       {{"--membus", "--silent-after", "-1"}, "--silent-after"},
       {{"--membus", "--candump", ""}, "--candump"},
+      {{"--fault", "drop=0.1"}, "needs --can, --slcan or --membus"},
+      {{"--membus", "--fault"}, "needs a value"},
+      {{"--membus", "--fault", "drop=2"}, "bad value '2' for drop"},
+      {{"--membus", "--fault", "loss=0.1"}, "unknown key 'loss'"},
+      {{"--membus", "--fault", "silence-ms=5"}, "silence-ms needs silence-at"},
+      {{"--can", "vcan0", "--fault", "bus-off=master,bus-off-at=0.2,bus-off-ms=5"}, "need --membus"},
+      {{"--slcan", "unix:/x", "--fault", "error-passive=master,error-passive-at=0.2,error-passive-ms=5"}, "need --membus"},
   };
   for (const Bad& b : cases) {
     CliOptions o;
@@ -214,6 +222,28 @@ TEST(Cli, RejectsBadFlagsAndValues) {
     EXPECT_FALSE(parse(b.args, &o, &e)) << b.args[0];
     EXPECT_NE(e.find(b.must_mention), std::string::npos) << "'" << e << "' should mention " << b.must_mention;
   }
+}
+
+TEST(Cli, FaultsLandAndAddUp) {
+  CliOptions o;
+  std::string e;
+  ASSERT_TRUE(parse({"--membus", "--control-rate", "500", "--fault", "drop=0.05,seed=3", "--fault",
+                     "delay=0.01,delay-ticks=1-5,bus-off=master,bus-off-at=0.4,bus-off-ms=3"},
+                    &o, &e))
+      << e;
+  EXPECT_DOUBLE_EQ(o.faults.bus.drop, 0.05);
+  EXPECT_EQ(o.faults.bus.seed, 3u);
+  EXPECT_DOUBLE_EQ(o.faults.bus.delay, 0.01);
+  EXPECT_EQ(o.faults.bus.delay_ticks_max, 5);
+  EXPECT_DOUBLE_EQ(o.faults.bus.period_s, 0.002);  // a tick is a control period
+  EXPECT_TRUE(o.faults.targets_master());
+  CliOptions c;
+  ASSERT_TRUE(parse({"--can", "vcan0", "--fault", "silence-at=0.5,silence-ms=20,reset-puck=2,reset-at=0.7"}, &c, &e)) << e;
+  EXPECT_TRUE(c.faults.any());
+  EXPECT_FALSE(c.faults.targets_master());
+  CliOptions none;
+  ASSERT_TRUE(parse({"--membus"}, &none, &e)) << e;
+  EXPECT_FALSE(none.faults.any());
 }
 
 TEST(Cli, MembusCandumpAndSilenceLand) {

@@ -33,6 +33,21 @@ if [[ $(id -u) -ne 0 ]]; then
 fi
 expect 2 "output under /proc" -- "$sim" --out /proc/wam-sim-test
 
+# --fault: refused with exit 2 and a message naming the key; then thrown at the task on the
+# in-memory bus, counted in summary.json; a bus-off of the master's controller ends it (exit 1).
+expect 2 "--fault bad value" -- "$sim" --membus --fault drop=2 --out "$work/fault"
+grep -q "bad value '2' for drop" "$work/err.txt" || { echo "FAIL: no message naming drop's value"; fail=1; }
+expect 2 "--fault unknown key" -- "$sim" --membus --fault loss=0.1 --out "$work/fault"
+grep -q "unknown key 'loss'" "$work/err.txt" || { echo "FAIL: no message naming the key"; fail=1; }
+expect 2 "--fault without a bus" -- "$sim" --fault drop=0.1 --out "$work/fault"
+expect 2 "--fault on the master over vcan" -- "$sim" --can vcan0 --fault bus-off=master,bus-off-at=0.1,bus-off-ms=2 --out "$work/fault"
+expect 0 "--membus --fault drop" -- "$sim" --membus --sequence path --fault drop=0.01,from=0.001,seed=2 --out "$work/fault" --no-log --quiet
+grep -q '"faults": {"plan": "drop 0.01 from 0.001 s, seed 2", "dropped": [1-9]' "$work/fault/summary.json" ||
+  { echo "FAIL: summary.json lacks the faults: $(grep faults "$work/fault/summary.json")"; fail=1; }
+expect 1 "--membus --fault bus-off=master" -- "$sim" --membus --sequence path --fault bus-off=master,bus-off-at=0.1,bus-off-ms=2 --out "$work/busoff" --no-log --quiet
+grep -q '"end": "bus fault: the CAN controller went error-passive or bus-off"' "$work/busoff/summary.json" ||
+  { echo "FAIL: the bus-off did not end the task as a bus fault"; fail=1; }
+
 # A short run: the log's first columns exactly as specified, one row per tick, the summary.
 expect 0 "short run" -- "$sim" --duration 0.2 --out "$work/run" --no-progress
 want='t,q1,q2,q3,q4,qd1,qd2,qd3,qd4,dq1,dq2,dq3,dq4,dqd1,dqd2,dqd3,dqd4,tau1,tau2,tau3,tau4,fz,fz_d,x,y,z'

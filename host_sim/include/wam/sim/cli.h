@@ -10,6 +10,7 @@
 
 #include "wam/sim/cli_util.h"
 #include "wam/sim/experiment.h"
+#include "wam/sim/fault_plan.h"
 
 namespace wam::sim {
 
@@ -29,6 +30,7 @@ struct CliOptions {
   bool membus_path_only = false;  // --sequence path (--membus): the paper's experiment alone
   std::string candump_path;       // --candump FILE: every frame the virtual WAM heard and sent
   double silent_after_s = -1.0;   // --silent-after S: the WAM stops answering after S s of its time
+  FaultPlan faults;               // --fault SPEC (fault_plan.h): on the served bus; period_s from the control rate
   bool can_realtime = false;   // --time realtime (wall clock) or lockstep (default)
   double can_wait_s = 10.0;    // --wait: give up when no bus master has spoken within this
   std::string out_dir = "out/wam-sim";
