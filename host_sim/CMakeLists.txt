@@ -33,6 +33,7 @@ add_library(wam_sim STATIC
   src/experiment.cpp
   src/cli.cpp
   src/fault_plan.cpp
+  src/fault_campaign.cpp
   src/virtual_wam.cpp
   src/can_server.cpp
 )
@@ -47,6 +48,11 @@ set_source_files_properties(src/experiment.cpp PROPERTIES COMPILE_OPTIONS -Wno-m
 add_executable(wam-sim src/main.cpp)
 target_link_libraries(wam-sim PRIVATE wam::sim)
 wam_warnings(wam-sim)
+
+# The fault campaign (issue 14, item 4; scripts/fault-campaign runs it).
+add_executable(wam-fault-campaign src/campaign_main.cpp)
+target_link_libraries(wam-fault-campaign PRIVATE wam::sim)
+wam_warnings(wam-fault-campaign)
 
 # wam-ctrl: the firmware's bus master (firmware/include/wam/app/) on the host's SocketCAN.
 add_executable(wam-ctrl src/ctrl_main.cpp)

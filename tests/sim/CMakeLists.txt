@@ -73,3 +73,8 @@ set_tests_properties(slcan_cli PROPERTIES LABELS "sim;can;slcan;hil;cli" TIMEOUT
 # The fault plan (wam-sim --fault) and the bridge that throws it over vcan.
 wam_test(test_fault_plan LABELS sim can cli)
 target_link_libraries(test_fault_plan PRIVATE wam::sim)
+
+# The fault campaign, short (3 seeds per fault class; scripts/fault-campaign runs 50), and its
+# checker's own tests.
+wam_test(test_fault_campaign LABELS sim safety campaign)
+target_link_libraries(test_fault_campaign PRIVATE wam::sim)
