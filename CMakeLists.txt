@@ -15,6 +15,18 @@ else()
 endif()
 option(WAM_BUILD_TESTS "Build the host tests (GoogleTest, orocos KDL)" ${_wam_host_default})
 option(WAM_BUILD_BENCH "Build the host benchmarks (Google Benchmark)" ${_wam_host_default})
+# libFuzzer targets (tests/fuzz/, scripts/fuzz). Clang only; the whole tree is then compiled
+# with coverage instrumentation (-fsanitize=fuzzer-no-link), so that the libraries the targets
+# link (host_sim/) give the fuzzer feedback as the header-only firmware code does.
+option(WAM_FUZZ "Build the libFuzzer targets in tests/fuzz (needs clang++)" OFF)
+if(WAM_FUZZ)
+  if(CMAKE_CROSSCOMPILING OR NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "WAM_FUZZ=ON needs a host clang++ (libFuzzer); this build's C++ compiler is "
+                        "${CMAKE_CXX_COMPILER_ID} (${CMAKE_CXX_COMPILER}): configure with "
+                        "-DCMAKE_CXX_COMPILER=clang++, or use scripts/fuzz --build")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 include(cmake/warnings.cmake)
 
@@ -35,4 +47,8 @@ endif()
 if(WAM_BUILD_TESTS OR WAM_BUILD_BENCH)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(WAM_FUZZ)
+  enable_testing()
+  add_subdirectory(tests/fuzz)
 endif()

@@ -1,0 +1,47 @@
+# libFuzzer targets (issue 14): each fuzz_<name> is built from fuzz_<name>.cpp with
+# -fsanitize=fuzzer, on top of the build's ASan + UBSan flags (CMAKE_CXX_FLAGS), and asserts its
+# invariants itself (fuzz_support.h: WAM_FUZZ_CHECK aborts with a message). Per target, ctest
+# (label fuzz) runs
+#   fuzz_<name>_run         the fuzzer for WAM_FUZZ_SECONDS from a copy of the committed seed
+#                           corpus (corpus/<name>/; the copy is in the build tree, so the
+#                           committed corpus is never written), crashes into the build tree,
+#                           with <name>.dict as its dictionary where there is one;
+#   fuzz_<name>_regressions every committed regression input (regressions/<name>/), each once;
+#                           with none committed, every seed of the corpus.
+# scripts/fuzz runs them for longer and prints the figures.
+set(WAM_FUZZ_SECONDS 20 CACHE STRING "Seconds each fuzz_<name>_run test fuzzes (ctest -L fuzz)")
+
+set(_wam_fuzz_targets "")
+# wam_fuzz(<name> LIBS <libraries...>)
+function(wam_fuzz name)
+  cmake_parse_arguments(F "" "" "LIBS" ${ARGN})
+  set(t fuzz_${name})
+  add_executable(${t} ${t}.cpp)
+  target_link_libraries(${t} PRIVATE ${F_LIBS})
+  target_include_directories(${t} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_options(${t} PRIVATE -fsanitize=fuzzer)
+  target_link_options(${t} PRIVATE -fsanitize=fuzzer)
+  wam_warnings(${t})
+  set(common -DFUZZER=$<TARGET_FILE:${t}> -DNAME=${name}
+      -DCORPUS=${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name}
+      -DREGRESSIONS=${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name}
+      -DWORK=${CMAKE_CURRENT_BINARY_DIR}/work/${name})
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${name}.dict)  # the options of a command line, for the mutator
+    list(APPEND common -DDICT=${CMAKE_CURRENT_SOURCE_DIR}/${name}.dict)
+  endif()
+  add_test(NAME ${t}_run
+    COMMAND ${CMAKE_COMMAND} ${common} -DMODE=fuzz -DSECONDS=${WAM_FUZZ_SECONDS}
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzz.cmake)
+  math(EXPR timeout "${WAM_FUZZ_SECONDS} + 120")
+  set_tests_properties(${t}_run PROPERTIES LABELS "fuzz" TIMEOUT ${timeout})
+  add_test(NAME ${t}_regressions
+    COMMAND ${CMAKE_COMMAND} ${common} -DMODE=replay -P ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzz.cmake)
+  set_tests_properties(${t}_regressions PROPERTIES LABELS "fuzz" TIMEOUT 300)
+  set(_wam_fuzz_targets ${_wam_fuzz_targets} ${t} PARENT_SCOPE)
+endfunction()
+
+wam_fuzz(puck_codec LIBS wam::core)
+wam_fuzz(slcan LIBS wam_host_io)
+
+# `ninja fuzz_all`: every target (what scripts/fuzz --build and scripts/test fuzz build).
+add_custom_target(fuzz_all DEPENDS ${_wam_fuzz_targets})

@@ -1,0 +1,48 @@
+# One fuzz test of tests/fuzz/CMakeLists.txt, run by ctest:
+#   cmake -DFUZZER=exe -DNAME=n -DCORPUS=dir -DREGRESSIONS=dir -DWORK=dir -DMODE=fuzz|replay
+#         [-DSECONDS=s] [-DDICT=file] -P run_fuzz.cmake
+# fuzz:   copies the committed corpus to WORK/corpus (libFuzzer writes new inputs into its first
+#         corpus directory: never the committed one) and fuzzes for SECONDS; a crash, a leak, a
+#         timeout or an out-of-memory fails the test, its input in WORK/artifacts/.
+# replay: runs every file of REGRESSIONS once (with none there, every file of CORPUS); any
+#         crash or failed invariant fails the test.
+foreach(v FUZZER NAME CORPUS REGRESSIONS WORK MODE)
+  if(NOT DEFINED ${v})
+    message(FATAL_ERROR "run_fuzz.cmake: -D${v}= is missing")
+  endif()
+endforeach()
+file(GLOB seeds LIST_DIRECTORIES false "${CORPUS}/*")
+if(NOT seeds)
+  message(FATAL_ERROR "fuzz_${NAME}: the seed corpus ${CORPUS} is empty")
+endif()
+
+if(MODE STREQUAL "fuzz")
+  file(REMOVE_RECURSE "${WORK}/corpus")
+  file(MAKE_DIRECTORY "${WORK}/corpus" "${WORK}/artifacts")
+  file(COPY ${seeds} DESTINATION "${WORK}/corpus")
+  set(dict_arg "")
+  if(DEFINED DICT)
+    set(dict_arg "-dict=${DICT}")
+  endif()
+  execute_process(
+    COMMAND "${FUZZER}" -max_total_time=${SECONDS} -timeout=10 -rss_limit_mb=2048
+            -artifact_prefix=${WORK}/artifacts/ -print_final_stats=1 ${dict_arg} "${WORK}/corpus"
+    RESULT_VARIABLE rc)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "fuzz_${NAME}: the fuzzer failed (exit ${rc}); the input is in ${WORK}/artifacts/")
+  endif()
+elseif(MODE STREQUAL "replay")
+  file(GLOB inputs LIST_DIRECTORIES false "${REGRESSIONS}/*")
+  if(NOT inputs)
+    message(STATUS "fuzz_${NAME}: no regression inputs committed; replaying the ${CORPUS} seeds")
+    set(inputs ${seeds})
+  endif()
+  list(LENGTH inputs n)
+  execute_process(COMMAND "${FUZZER}" -timeout=10 -rss_limit_mb=2048 ${inputs} RESULT_VARIABLE rc)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "fuzz_${NAME}: replaying ${n} inputs failed (exit ${rc})")
+  endif()
+  message(STATUS "fuzz_${NAME}: ${n} inputs replayed, no failure")
+else()
+  message(FATAL_ERROR "run_fuzz.cmake: MODE must be fuzz or replay, not '${MODE}'")
+endif()
