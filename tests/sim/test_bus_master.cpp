@@ -377,6 +377,37 @@ TEST(BusMaster, StartupSaysWhatIsMissing) {
   }
 }
 
+// A puck whose IPNM puts torques within the joint limits beyond the 14-bit range would saturate
+// before the core's limits do, and a saturated motor 2 or 3 (the differential) turns in-limit
+// joint torques into others beyond a joint's limit: IPNM 11,534,336 on puck 3 made 22.6 N·m on
+// joint 2 (limit 20), found by fuzzing (tests/fuzz/regressions/bus_master/). Start-up refuses
+// such a puck and names it; IPNMs up to the range's edge are taken.
+TEST(BusMaster, StartupRefusesAnIpnmThatPutsTheJointLimitsBeyondTheTorqueRange) {
+  auto start_with = [](const std::array<std::int32_t, 4>& ipnm) {
+    VirtualWamConfig vc;
+    vc.units.ipnm = ipnm;
+    Rig r(vc);
+    const app::StartupReport rep = r.start();
+    if (rep.ok()) EXPECT_TRUE(r.tick(0.0).ran);
+    else EXPECT_EQ(r.wam->counters().torque_frames, 0);  // never in TORQUE
+    return rep;
+  };
+  app::StartupReport rep = start_with({2700, 2562, 11534336, 2700});
+  EXPECT_EQ(rep.failed_step, StartupStep::kCheckPuck);
+  EXPECT_EQ(rep.node, 3);
+  EXPECT_EQ(rep.protocol, can::ProtocolStatus::kValueOutOfRange);
+  // The largest motor torques within the joint limits (25, 20, 15, 15 N·m): 25/42 = 0.595,
+  // 20/(2·28.25) + 15/(2·16.8155) = 0.800 (motors 2 and 3), 15/18 = 0.833 N·m. 10,300 units
+  // per N·m on puck 2 needs 8,240 units (> 8,191); 13,000 / 10,000 / 10,000 / 9,000 need
+  // 7,738 / 8,000 / 8,000 / 7,500: all fit.
+  rep = start_with({2700, 10300, 2562, 2700});
+  EXPECT_EQ(rep.failed_step, StartupStep::kCheckPuck);
+  EXPECT_EQ(rep.node, 2);
+  rep = start_with({13000, 10000, 10000, 9000});
+  ASSERT_TRUE(rep.ok()) << app::startup_step_name(rep.failed_step) << " node " << int(rep.node);
+  EXPECT_EQ(rep.ipnm[0], 13000);
+}
+
 // In front of an endpoint: refuses the first GET STAT to every third id with kQueueFull (a
 // controller whose TX mailboxes are full), or every send with `always_full`, and counts the
 // receives that timed out (on a real bus, each costs the whole reply timeout).

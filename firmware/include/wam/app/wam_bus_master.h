@@ -7,7 +7,8 @@
 //      reply timeout in all: enumerate());
 //   2. wake each motor puck found (SET STAT = 2), then poll STAT until it reads 2 (ready);
 //   3. read VERS, ROLE, CTS, IPNM, PIDX of each puck (the property ids by VERS), check ROLE
-//      is a motor puck and PIDX = its id, configure the unit conversion from CTS and IPNM;
+//      is a motor puck and PIDX = its id, configure the unit conversion from CTS and IPNM, and
+//      check that every torque within the joint limits fits the pucks' 14-bit torque range;
 //   4. broadcast MODE = IDLE: the arm is ready (state kReady) and does not move.
 // Every step names what failed (a missing puck, a wrong role, a firmware version without a
 // property table, no answer) in the returned StartupReport. Then, and only on the
@@ -183,6 +184,8 @@ class WamBusMaster {
     }
     if (!units_.configure(make_wam4_transmission<S>(), units))
       return fail(r, StartupStep::kCheckPuck, 0, can::ProtocolStatus::kValueOutOfRange);
+    if (const std::uint8_t bad = puck_beyond_torque_range(units))
+      return fail(r, StartupStep::kCheckPuck, bad, can::ProtocolStatus::kValueOutOfRange);
     // 4. IDLE to all WAM pucks.
     if (!set_group(can::group::kAllWamPucks, mode_id_, static_cast<std::int32_t>(can::MotorMode::kIdle)))
       return fail(r, StartupStep::kSetMode, 0, can::ProtocolStatus::kOk);
@@ -395,6 +398,28 @@ class WamBusMaster {
     r.protocol = st;
     state_ = State::kStopped;
     return r;
+  }
+
+  // The first puck (1..4) whose IPNM puts some torque within the joint limits beyond the 14-bit
+  // range (±8191 units), or 0. Such a puck would saturate before the core's joint limits do, and
+  // a saturated motor 2 or 3 (the differential drives joints 2 and 3 together) turns in-limit
+  // joint torques into others beyond the limits: e.g. IPNM 11,534,336 on puck 3 made the
+  // core's in-limit torques 22.6 N·m on joint 2, whose limit is 20 (found by fuzzing). The WAM's
+  // own IPNMs use at most 2,250 of the 8,191 units. Start-up only: double is fine here.
+  std::uint8_t puck_beyond_torque_range(const can::PuckUnits& units) const {
+    const Transmission<S, Q> t = make_wam4_transmission<S>();
+    for (int k = 0; k < Q; ++k) {
+      double motor_max = 0.0;  // the largest |motor torque| over the box |τ_j| ≤ limit_j
+      for (int j = 0; j < Q; ++j) {
+        const double cfg_limit = ScalarMath<S>::to_double(ctl_.config().torque_limit_nm(j));
+        const double limit = cfg_limit > 0.0 ? cfg_limit : ScalarMath<S>::to_double(ctl_.model().torque_limit(j));
+        const double g = ScalarMath<S>::to_double(t.j2mt(k, j));
+        motor_max += (g < 0.0 ? -g : g) * limit;
+      }
+      if (motor_max * static_cast<double>(units.ipnm[static_cast<std::size_t>(k)]) > static_cast<double>(can::kTorqueMax))
+        return static_cast<std::uint8_t>(k + 1);
+    }
+    return 0;
   }
 
   bool send(const can::CanFrame& f) {
