@@ -44,6 +44,8 @@ wam_fuzz(puck_codec LIBS wam::core)
 wam_fuzz(slcan LIBS wam_host_io)
 wam_fuzz(bus_master LIBS wam::core)
 wam_fuzz(virtual_wam LIBS wam::sim)
+wam_fuzz(sim_cli LIBS wam::sim)
+wam_fuzz(ctrl_cli LIBS wam_ctrl)
 
 # `ninja fuzz_all`: every target (what scripts/fuzz --build and scripts/test fuzz build).
 add_custom_target(fuzz_all DEPENDS ${_wam_fuzz_targets})
