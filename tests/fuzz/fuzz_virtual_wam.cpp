@@ -3,7 +3,8 @@
 // torques), with its plant, between polls, advances of time and refused sends.
 // Invariants: every frame it sends is a valid 11-bit data frame from one of its nodes that the
 // firmware's decoder for its group accepts (a property reply, a position, an F/T frame); its
-// state stays finite (time, q, q̇, the held and applied torques); the held units stay within
+// state stays finite (time, the held torques, and while they are sane q, q̇ and the applied
+// torque: kSaneJointTorqueNm); the held units stay within
 // ±8191 and are 0 for a puck not in TORQUE; braked() is "some puck not in TORQUE"; its
 // counters add up (every frame handed up is counted as received, and the malformed kinds,
 // frames not for it and frames sent never exceed what it received and tried to send).
@@ -115,11 +116,20 @@ CanFrame torques(Input& in) {
   return encode_packed_torques(u, group::kLowerWam, t_id).value;
 }
 
-void check_state(const sim::VirtualWam& w, const sim::Plant& plant, const FuzzPort& port, double& t_prev) {
+// Held joint torques beyond this (10x joint 1's limit) are ones no controller of the arm
+// commands; a host gets there only by setting IPNM far below the pucks' (SET IPNM = 1: 8191 N m
+// per motor), and then the plant may diverge (VirtualWamServer ends such a run: kDiverged).
+// From then on the plant's state is not asserted finite; everything else still is.
+constexpr double kSaneJointTorqueNm = 250.0;
+
+void check_state(const sim::VirtualWam& w, const sim::Plant& plant, const FuzzPort& port, double& t_prev,
+                 bool& insane_torque) {
   WAM_FUZZ_CHECK(std::isfinite(w.time()) && w.time() >= t_prev);
   t_prev = w.time();
-  WAM_FUZZ_CHECK(plant.q().allFinite() && plant.dq().allFinite());
-  WAM_FUZZ_CHECK(w.held_joint_torque().allFinite() && w.applied_joint_torque().allFinite());
+  insane_torque = insane_torque || !(w.held_joint_torque().cwiseAbs().maxCoeff() <= kSaneJointTorqueNm);
+  if (!insane_torque) WAM_FUZZ_CHECK(plant.q().allFinite() && plant.dq().allFinite());
+  WAM_FUZZ_CHECK(w.held_joint_torque().allFinite());
+  if (!insane_torque) WAM_FUZZ_CHECK(w.applied_joint_torque().allFinite());
   bool all_torque = true;
   for (int p = 1; p <= 4; ++p) {
     const std::int16_t u = w.held_units()[static_cast<std::size_t>(p - 1)];
@@ -167,6 +177,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   WAM_FUZZ_CHECK(sim::validate(vc).empty());
   sim::VirtualWam w(plant, port, vc);
   double t_prev = w.time();
+  bool insane_torque = false;
   double wall = 0.0;
   long torque_observed = 0;
   w.set_torque_observer([&] { ++torque_observed; });
@@ -193,10 +204,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     } else {
       port.refuse = in.u8() % 4;
     }
-    check_state(w, plant, port, t_prev);
+    check_state(w, plant, port, t_prev, insane_torque);
   }
   w.poll();
-  check_state(w, plant, port, t_prev);
+  check_state(w, plant, port, t_prev, insane_torque);
   WAM_FUZZ_CHECK(torque_observed <= w.counters().torque_frames);
   return 0;
 }
