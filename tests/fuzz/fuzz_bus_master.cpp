@@ -375,13 +375,9 @@ void run(Input& in, std::uint8_t flags) {
   m.shutdown();
   check_counters();
   WAM_FUZZ_CHECK(m.state() == app::WamBusMaster<S>::State::kStopped);
-  bool zero_seen = false;
+  WAM_FUZZ_CHECK(bus.sent.size() > before && bus.sent[before].id == kTorqueId);  // zero torque first
   for (std::size_t i = before; i < bus.sent.size(); ++i)
-    if (bus.sent[i].id == kTorqueId) {
-      WAM_FUZZ_CHECK(zero_torque(bus.sent[i]));
-      zero_seen = true;
-    }
-  (void)zero_seen;  // the send may have been refused
+    if (bus.sent[i].id == kTorqueId) WAM_FUZZ_CHECK(zero_torque(bus.sent[i]));
   WAM_FUZZ_CHECK(bus.last_group_mode == static_cast<std::int32_t>(MotorMode::kIdle));
 }
 
