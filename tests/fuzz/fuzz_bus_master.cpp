@@ -3,7 +3,8 @@
 // module: the replies each request asks for), and the input decides, receive by receive, what
 // the master actually gets: the due reply, the due reply with arbitrary values, a duplicate,
 // nothing (a drop, a timeout, the end of the input), an arbitrary frame, an error status, the
-// replies reordered, the clock jumped, the next send refused. Start-up, MODE = TORQUE, up to
+// replies reordered, the clock jumped, the next send refused, the controller's fault
+// confinement state changed (error-warning, error-passive, bus-off). Start-up, MODE = TORQUE, up to
 // 400 ticks, the shutdown; double or float.
 // Invariants, checked on every frame and tick:
 //  - every frame the master sends is valid; no packed-torque frame before MODE = TORQUE;
@@ -12,8 +13,10 @@
 //    up to the rounding to units; a tick that ran sent its core's torque, finite and in limits;
 //  - a tick that missed: the first miss re-sends the last torque frame, later ones send zero
 //    torque, and after max_missed_ticks (at least 2) in a row MODE = IDLE and the master stops;
-//  - the counters add up: ticks = complete + held + zero-torque; frames sent = the transport's
-//    accepted sends; frames received + stale = the frames the transport handed up;
+//  - an error-passive or bus-off controller (or a send refused with kBusOff) stops the task at
+//    once: zero torque, MODE = IDLE, stop reason kBusFault; on such a bus activate() sends nothing;
+//  - the counters add up: ticks = complete + held + zero-torque + bus-fault stops; frames sent =
+//    the transport's accepted sends; frames received + stale = the frames the transport handed up;
 //  - once stopped, nothing more is sent by tick(); shutdown() ends with zero torque and IDLE.
 #include <cmath>
 #include <cstdint>
@@ -89,10 +92,16 @@ class FuzzBus final : public CanTransport {
       if (op == 0xD0) f.error = true;
       return bad[op & 7u];
     }
-    if (op < 0xE0) {  // the next send is refused
-      const CanStatus bad[] = {CanStatus::kQueueFull, CanStatus::kBusOff, CanStatus::kIoError, CanStatus::kQueueFull,
-                               CanStatus::kInvalidFrame, CanStatus::kQueueFull, CanStatus::kInterfaceDown, CanStatus::kQueueFull};
-      refuse_next_ = bad[op & 7u];
+    if (op < 0xDC) {  // the next send is refused
+      const CanStatus bad[] = {CanStatus::kQueueFull, CanStatus::kBusOff, CanStatus::kIoError, CanStatus::kInvalidFrame};
+      refuse_next_ = bad[op & 3u];
+      return silence(timeout_us);
+    }
+    if (op < 0xE0) {  // the controller's fault confinement changes (active, warning, passive, bus-off)
+      const auto st = static_cast<CanErrorState>(op & 3u);
+      if (st == CanErrorState::kPassive && status_.state != st) ++status_.passive_events;
+      if (st == CanErrorState::kBusOff && status_.state != st) ++status_.bus_off_events;
+      status_.state = st;
       return silence(timeout_us);
     }
     if (op < 0xF0) {  // time passes (a late reply), then it comes
@@ -106,6 +115,8 @@ class FuzzBus final : public CanTransport {
     }
     return deliver(f, false);
   }
+
+  CanControllerStatus controller_status() const override { return status_; }
 
   long sends_ok = 0, handed_up = 0;
   std::vector<CanFrame> sent;
@@ -207,6 +218,7 @@ class FuzzBus final : public CanTransport {
   FuzzClock* clock_;
   std::deque<CanFrame> due_;
   CanStatus refuse_next_ = CanStatus::kOk;
+  CanControllerStatus status_;
   std::array<std::int32_t, 4> mode_{};
 };
 
@@ -277,7 +289,8 @@ void run(Input& in, std::uint8_t flags) {
 
   auto check_counters = [&] {
     const app::BusMasterCounters& c = m.counters();
-    WAM_FUZZ_CHECK(c.ticks == c.complete_ticks + c.held_ticks + c.zero_torque_ticks);
+    WAM_FUZZ_CHECK(c.ticks == c.complete_ticks + c.held_ticks + c.zero_torque_ticks + c.bus_fault_stops);
+    WAM_FUZZ_CHECK(c.bus_fault_stops <= 1 && c.idle_stops + c.bus_fault_stops <= 1);
     WAM_FUZZ_CHECK(c.frames_sent == bus.sends_ok);
     WAM_FUZZ_CHECK(c.frames_received + c.stale_frames == bus.handed_up);
     WAM_FUZZ_CHECK(c.idle_stops <= 1 && c.idle_stops <= c.zero_torque_ticks);
@@ -299,6 +312,11 @@ void run(Input& in, std::uint8_t flags) {
   const app::StartupReport act = m.activate();
   check_counters();
   if (!act.ok()) {
+    if (!bus.torque_mode_sent) {  // refused on an error-passive or bus-off controller: nothing sent
+      WAM_FUZZ_CHECK(act.failed_step == app::StartupStep::kSend);
+      WAM_FUZZ_CHECK(m.state() == app::WamBusMaster<S>::State::kReady);
+      return;
+    }
     // A failed MODE = TORQUE ends in IDLE.
     WAM_FUZZ_CHECK(m.state() == app::WamBusMaster<S>::State::kStopped);
     WAM_FUZZ_CHECK(bus.last_group_mode == static_cast<std::int32_t>(MotorMode::kIdle));
@@ -325,7 +343,12 @@ void run(Input& in, std::uint8_t flags) {
         torques.push_back(bus.sent[i]);
       }
     WAM_FUZZ_CHECK(torques.size() <= 1);
-    if (out.ran) {
+    if (c.bus_fault_stops != c0.bus_fault_stops) {
+      WAM_FUZZ_CHECK(!out.ran && m.state() == app::WamBusMaster<S>::State::kStopped);
+      WAM_FUZZ_CHECK(m.stop_reason() == app::MasterStop::kBusFault);
+      for (const CanFrame& t : torques) WAM_FUZZ_CHECK(zero_torque(t));
+      WAM_FUZZ_CHECK(bus.last_group_mode == static_cast<std::int32_t>(MotorMode::kIdle));
+    } else if (out.ran) {
       missed = 0;
       WAM_FUZZ_CHECK(c.complete_ticks == c0.complete_ticks + 1);
       for (int j = 0; j < 4; ++j) {
@@ -350,7 +373,9 @@ void run(Input& in, std::uint8_t flags) {
       const int stop_at = cfg.max_missed_ticks < 2 ? 2 : cfg.max_missed_ticks;
       const bool stopped = m.state() == app::WamBusMaster<S>::State::kStopped;
       WAM_FUZZ_CHECK(stopped == (missed >= stop_at));
-      if (stopped) WAM_FUZZ_CHECK(c.idle_stops == 1 && bus.last_group_mode == static_cast<std::int32_t>(MotorMode::kIdle));
+      if (stopped)
+        WAM_FUZZ_CHECK(c.idle_stops == 1 && m.stop_reason() == app::MasterStop::kMissedReplies &&
+                       bus.last_group_mode == static_cast<std::int32_t>(MotorMode::kIdle));
     }
     if (!torques.empty()) {
       last_torque = torques[0];
@@ -365,10 +390,12 @@ void run(Input& in, std::uint8_t flags) {
   }
   if (std::getenv("WAM_FUZZ_VERBOSE")) {  // replaying an input by hand: what it did
     const app::BusMasterCounters& c = m.counters();
-    std::fprintf(stderr, "bus_master: %ld ticks (%ld complete, %ld held, %ld zero torque), %ld idle stops, "
-                 "%ld frames sent, %ld received, %ld stale, %ld unexpected, %ld malformed\n",
-                 c.ticks, c.complete_ticks, c.held_ticks, c.zero_torque_ticks, c.idle_stops, c.frames_sent,
-                 c.frames_received, c.stale_frames, c.unexpected_frames, c.malformed_frames);
+    std::fprintf(stderr, "bus_master: %ld ticks (%ld complete, %ld held, %ld zero torque, %ld bus-fault stops), "
+                 "%ld idle stops, %ld conflict and %ld implausible ticks, %ld frames sent, %ld received, %ld stale, "
+                 "%ld unexpected, %ld malformed, %ld duplicates\n",
+                 c.ticks, c.complete_ticks, c.held_ticks, c.zero_torque_ticks, c.bus_fault_stops, c.idle_stops,
+                 c.conflict_ticks, c.implausible_ticks, c.frames_sent, c.frames_received, c.stale_frames,
+                 c.unexpected_frames, c.malformed_frames, c.duplicate_replies);
   }
   // The stop: zero torque first, then MODE = IDLE (read back as far as the bus lets it).
   const std::size_t before = bus.sent.size();

@@ -123,6 +123,9 @@ def main():
         b"\xD8" + bytes(6) + b"\xE0\x00\x04" + bytes(6) + b"\xA0" * 4 + bytes(6 * 5)
     write(a.out, "bus_master", "faults", header(0x03) + bytes(48) + faults)
     write(a.out, "bus_master", "silence_after_start", header(0x01, missed=3) + bytes(48) + bytes(6 * 3))
+    # The controller goes error-warning (the task goes on), then error-passive (the task stops).
+    write(a.out, "bus_master", "bus_fault", header(0x03) + bytes(48) + bytes(7 * 10) + b"\xDD" + bytes(7 * 10) +
+          b"\xDE" + bytes(7 * 5))
 
     # virtual_wam: config (VERS 200, lockstep, all nodes), substeps, watchdog, seed; then the
     # host's frames of the log, each as op 0x70 + frame, a poll (0xA0) after each.
