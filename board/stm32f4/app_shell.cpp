@@ -27,11 +27,10 @@ std::uint32_t g_stop_frames_check = 0;
 BoardFailSafe g_fail_safe;
 
 std::uint32_t frames_check(const app::StopFrames& f) {
-  std::uint32_t h = 0x811C9DC5u;
+  std::uint32_t h = kFnvBasis;
   for (const can::CanFrame* fr : {&f.zero_torque, &f.idle}) {
-    h = (h ^ fr->id) * 16777619u;
-    h = (h ^ fr->dlc) * 16777619u;
-    for (std::uint8_t b : fr->data) h = (h ^ b) * 16777619u;
+    h = fnv1a(fnv1a(h, fr->id), fr->dlc);
+    for (std::uint8_t b : fr->data) h = fnv1a(h, b);
   }
   return h;
 }

@@ -112,11 +112,15 @@ struct ResetRecord {
   static constexpr std::uint32_t kSpent = 0x57414D53u;  // reported at a start: only its count counts
 };
 
+// FNV-1a, one word (or byte) at a time: the check of what a fault handler must not trust blindly.
+inline constexpr std::uint32_t kFnvBasis = 0x811C9DC5u;
+constexpr std::uint32_t fnv1a(std::uint32_t h, std::uint32_t v) { return (h ^ v) * 16777619u; }
+
 constexpr std::uint32_t record_check(const ResetRecord& r) {
   const std::uint32_t w[] = {r.magic, r.reason, r.cfsr, r.hfsr, r.mmfar, r.bfar, r.pc,
                              r.lr,    r.xpsr,   r.ipsr, r.stop, r.records};
-  std::uint32_t h = 0x811C9DC5u;  // FNV-1a over the words
-  for (std::uint32_t v : w) h = (h ^ v) * 16777619u;
+  std::uint32_t h = kFnvBasis;
+  for (std::uint32_t v : w) h = fnv1a(h, v);
   return h;
 }
 constexpr bool record_valid(const ResetRecord& r) {
