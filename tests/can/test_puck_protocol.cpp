@@ -5,6 +5,7 @@
 // recorded from the code's own output.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -24,7 +25,11 @@ namespace wam::can {
 
 // Readable failures.
 void PrintTo(ProtocolStatus s, std::ostream* os) { *os << protocol_status_name(s); }
-void PrintTo(Property p, std::ostream* os) { *os << "Property#" << static_cast<int>(p); }
+void PrintTo(Property p, std::ostream* os) {
+  const char* name = property_name(p);
+  if (name != nullptr) *os << name;
+  else *os << "Property#" << static_cast<int>(p);
+}
 
 namespace {
 
@@ -650,7 +655,7 @@ TEST(PropertyTables, NotInTableIsAnError) {
 
 TEST(PropertyTables, TablesMatchTheSpecList) {
   using P = Property;
-  // The spec's VERS ≥ 175 list, in its order.
+  // The spec's VERS ≥ 175 list, in its order (a part of the full table: FullTables below).
   const std::vector<std::pair<P, int>> motor = {
       {P::kVers, 0},   {P::kRole, 1},   {P::kSn, 2},     {P::kId, 3},      {P::kError, 4},   {P::kStat, 5},
       {P::kMode, 8},   {P::kTemp, 9},   {P::kVbus, 21},  {P::kImotor, 22}, {P::kGrpA, 26},   {P::kGrpB, 27},
@@ -660,9 +665,7 @@ TEST(PropertyTables, TablesMatchTheSpecList) {
       {P::kPidx, 70},  {P::kHold, 77},  {P::kTstop, 78}, {P::kKp, 79},     {P::kKd, 80},     {P::kKi, 81},
       {P::kAccel, 82}, {P::kJidx, 85},  {P::kIpnm, 86},  {P::kPoles, 90},  {P::kJp, 96},     {P::kJofst, 98},
       {P::kEcMax, 101}, {P::kEcMin, 102}};
-  const auto t = property_table(Role::kMotorPuck, 175);
-  ASSERT_TRUE(t.ok());
-  EXPECT_EQ(t.value.size, motor.size());
+  ASSERT_TRUE(property_table(Role::kMotorPuck, 175).ok());
   for (const auto& [p, id] : motor) {
     EXPECT_EQ(property_id(p, Role::kMotorPuck, 175).value, id);
     EXPECT_EQ(property_from_id(static_cast<std::uint8_t>(id), Role::kMotorPuck, 175).value, p);
@@ -670,19 +673,160 @@ TEST(PropertyTables, TablesMatchTheSpecList) {
   const std::vector<std::pair<P, int>> safety = {{P::kZero, 42}, {P::kPen, 43}, {P::kSafe, 44},
                                                  {P::kVl1, 45},  {P::kVl2, 46}, {P::kTl1, 47},
                                                  {P::kTl2, 48},  {P::kPwr, 53}, {P::kIfault, 55}};
-  EXPECT_EQ(property_table(Role::kSafetyModule, 61).value.size, safety.size());
   for (const auto& [p, id] : safety) EXPECT_EQ(property_id(p, Role::kSafetyModule, 61).value, id);
   const std::vector<std::pair<P, int>> ft = {{P::kFx, 48}, {P::kFy, 49}, {P::kFz, 50}, {P::kTx, 51},
                                              {P::kTy, 52}, {P::kTz, 53}, {P::kFt, 54}, {P::kAx, 55},
                                              {P::kAy, 56}, {P::kAz, 57}, {P::kA, 64}};
   EXPECT_EQ(property_table(Role::kForceTorque, 0).value.size, ft.size());
   for (const auto& [p, id] : ft) EXPECT_EQ(property_id(p, Role::kForceTorque, 0).value, id);
-  // Monitor mode: VERS 0, STAT 5, LOAD 10.
-  EXPECT_EQ(monitor_property_table().size, 3u);
+  // Monitor mode: the spec's VERS 0, STAT 5, LOAD 10.
   EXPECT_EQ(find_id(monitor_property_table(), P::kVers).value, 0);
   EXPECT_EQ(find_id(monitor_property_table(), P::kStat).value, 5);
   EXPECT_EQ(find_id(monitor_property_table(), P::kLoad).value, 10);
   EXPECT_EQ(find_id(monitor_property_table(), P::kP).status, PS::kUnknownProperty);
+}
+
+// The full tables of the real firmware (libbarrett's generated property_list: PL_Motor[20] for
+// motor VERS ≥ 175, PL_Safety[8] for safety VERS ≥ 61, PL_Monitor[0]), ids written out by hand
+// from that list. 32-bit properties reserve the id after theirs.
+TEST(PropertyTables, FullTables) {
+  using P = Property;
+  ASSERT_EQ(property_table(Role::kMotorPuck, 175).value.size, 96u);
+  ASSERT_EQ(property_table(Role::kSafetyModule, 61).value.size, 57u);
+  ASSERT_EQ(monitor_property_table().size, 11u);
+
+  const std::vector<std::pair<P, int>> motor = {
+      {P::kAddr, 6},     {P::kValue, 7},    {P::kPtemp, 10},   {P::kOtemp, 11},   {P::kBaud, 12},
+      {P::kLock, 13},    {P::kDig0, 14},    {P::kDig1, 15},    {P::kFet0, 16},    {P::kFet1, 17},
+      {P::kAna0, 18},    {P::kAna1, 19},    {P::kTherm, 20},   {P::kVlogic, 23},  {P::kIlogic, 24},
+      {P::kSg, 25},      {P::kFind, 33},    {P::kX0, 34},      {P::kX7, 41},      {P::kMcv, 46},
+      {P::kMov, 47},     {P::kDp, 50},      {P::kDs, 60},      {P::kUpsecs, 63},  {P::kOd, 64},
+      {P::kMds, 65},     {P::kMech, 66},    {P::kHsg, 71},     {P::kLsg, 72},     {P::kIvel, 73},
+      {P::kIoff, 74},    {P::kMpe, 76},     {P::kTenst, 83},   {P::kTenso, 84},   {P::kHalls, 87},
+      {P::kHallh, 88},   {P::kIkp, 91},     {P::kIki, 92},     {P::kIkcor, 93},   {P::kEn, 94},
+      {P::kTie, 100},    {P::kLflags, 103}, {P::kLctc, 104},   {P::kLcvc, 105},   {P::kTact, 106},
+      {P::kTactid, 107}, {P::kIhit, 108}};
+  for (const auto& [p, id] : motor) {
+    EXPECT_EQ(property_id(p, Role::kMotorPuck, 175).value, id) << property_name(p);
+    EXPECT_EQ(property_from_id(static_cast<std::uint8_t>(id), Role::kMotorPuck, 175).value, p) << id;
+  }
+  // The ids the motor table does not list: the second halves of P, DP, E, OT, CT, M, MECH, CTS,
+  // IOFF, HALLH, EN, JP, JOFST, and everything after IHIT.
+  std::vector<int> motor_gaps = {49, 51, 53, 55, 57, 59, 67, 69, 75, 89, 95, 97, 99};
+  for (int id = 109; id <= 127; ++id) motor_gaps.push_back(id);
+  for (int id = 0; id <= 127; ++id) {
+    const bool gap = std::find(motor_gaps.begin(), motor_gaps.end(), id) != motor_gaps.end();
+    EXPECT_EQ(property_from_id(static_cast<std::uint8_t>(id), Role::kMotorPuck, 175).ok(), !gap) << id;
+  }
+
+  const std::vector<std::pair<P, int>> safety = {
+      {P::kVers, 0},     {P::kRole, 1},     {P::kSn, 2},       {P::kStat, 5},     {P::kMode, 8},
+      {P::kTemp, 9},     {P::kVbus, 21},    {P::kGrpC, 28},    {P::kDef, 32},     {P::kX3, 37},
+      {P::kZero, 42},    {P::kVoltl1, 49},  {P::kVoltl2, 50},  {P::kVolth1, 51},  {P::kVolth2, 52},
+      {P::kPwr, 53},     {P::kMaxpwr, 54},  {P::kIfault, 55},  {P::kVnom, 56}};
+  for (const auto& [p, id] : safety) {
+    EXPECT_EQ(property_id(p, Role::kSafetyModule, 61).value, id) << property_name(p);
+    EXPECT_EQ(property_from_id(static_cast<std::uint8_t>(id), Role::kSafetyModule, 61).value, p) << id;
+  }
+  // Ids 0..56 without a gap, nothing after VNOM.
+  for (int id = 0; id <= 127; ++id)
+    EXPECT_EQ(property_from_id(static_cast<std::uint8_t>(id), Role::kSafetyModule, 61).ok(), id <= 56) << id;
+  // Ids 0..41 name the same properties in both tables.
+  for (int id = 0; id <= 41; ++id)
+    EXPECT_EQ(property_from_id(static_cast<std::uint8_t>(id), Role::kSafetyModule, 61).value,
+              property_from_id(static_cast<std::uint8_t>(id), Role::kMotorPuck, 175).value)
+        << id;
+
+  const std::vector<std::pair<P, int>> monitor = {
+      {P::kVers, 0}, {P::kRole, 1}, {P::kSn, 2},    {P::kId, 3},    {P::kError, 4}, {P::kStat, 5},
+      {P::kAddr, 6}, {P::kValue, 7}, {P::kLock, 8}, {P::kSave, 9}, {P::kLoad, 10}};
+  for (const auto& [p, id] : monitor) {
+    EXPECT_EQ(find_id(monitor_property_table(), p).value, id) << property_name(p);
+    EXPECT_EQ(find_property(monitor_property_table(), static_cast<std::uint8_t>(id)).value, p) << id;
+  }
+  for (int id = 11; id <= 127; ++id)
+    EXPECT_EQ(find_property(monitor_property_table(), static_cast<std::uint8_t>(id)).status, PS::kUnknownProperty) << id;
+  EXPECT_EQ(find_id(monitor_property_table(), P::kMode).status, PS::kUnknownProperty);  // 8 is LOCK there
+
+  // Unknown ids, as a host would meet them.
+  EXPECT_EQ(property_from_id(49, Role::kMotorPuck, 175).status, PS::kUnknownProperty);
+  EXPECT_EQ(property_from_id(127, Role::kMotorPuck, 175).status, PS::kUnknownProperty);
+  EXPECT_EQ(property_from_id(57, Role::kSafetyModule, 61).status, PS::kUnknownProperty);
+  EXPECT_EQ(property_id(P::kVnom, Role::kMotorPuck, 175).status, PS::kUnknownProperty);  // a safety property
+  EXPECT_EQ(property_id(P::kMech, Role::kSafetyModule, 61).status, PS::kUnknownProperty);
+  EXPECT_EQ(property_id(P::kAddr, Role::kMotorPuck, 40).status, PS::kUnknownProperty);  // old band
+}
+
+// consistent(): 7-bit ids, no property and no id twice — every table holds, and each broken
+// rule is caught.
+TEST(PropertyTables, Consistent) {
+  using E = PropertyEntry;
+  using P = Property;
+  EXPECT_TRUE(tables::consistent(tables::kMotorV175));
+  EXPECT_TRUE(tables::consistent(tables::kSafetyV61));
+  EXPECT_TRUE(tables::consistent(tables::kMonitor));
+  EXPECT_TRUE(tables::consistent(tables::kPuckCommon));
+  EXPECT_TRUE(tables::consistent(tables::kForceTorque));
+  EXPECT_TRUE(tables::consistent(tables::kMotorOld) && tables::consistent(tables::kMotorOldT9));
+  EXPECT_FALSE(tables::consistent(std::array{E{P::kMech, 66}, E{P::kCts, 66}}));   // an id twice
+  EXPECT_FALSE(tables::consistent(std::array{E{P::kMech, 66}, E{P::kMech, 67}}));  // a property twice
+  EXPECT_FALSE(tables::consistent(std::array{E{P::kMech, 128}}));                  // not 7-bit
+  // join() keeps both parts in order.
+  constexpr auto j = tables::join(std::array{E{P::kVers, 0}}, std::array{E{P::kIhit, 108}, E{P::kVnom, 56}});
+  static_assert(j.size() == 3 && j[0].id == 0 && j[1].property == P::kIhit && j[2].id == 56);
+}
+
+// property_name / property_from_name: every enumerator has one upper-case name, and the name
+// gives it back in any case. Usable at compile time (the MCU's tools parse names with it).
+TEST(PropertyNames, RoundTripEveryEnumerator) {
+  using P = Property;
+  static_assert(property_from_name("mech").value == P::kMech);
+  static_assert(property_from_name("Vnom").ok() && !property_from_name("TORQ").ok());
+  EXPECT_EQ(kPropertyCount, 122u);  // 44 + 9 + 11 before this change, 25 + 27 + 6 added
+  std::vector<std::string> seen;
+  for (std::size_t i = 0; i < kPropertyCount; ++i) {
+    const auto p = static_cast<P>(i);
+    const char* name = property_name(p);
+    ASSERT_NE(name, nullptr) << i;
+    const std::string s = name;
+    ASSERT_FALSE(s.empty()) << i;
+    std::string lower;
+    for (char c : s) {
+      EXPECT_TRUE((c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9')) << s;
+      lower += (c >= 'A' && c <= 'Z') ? static_cast<char>(c - 'A' + 'a') : c;
+    }
+    EXPECT_EQ(std::find(seen.begin(), seen.end(), s), seen.end()) << s << " twice";
+    seen.push_back(s);
+    const Result<P> upper_back = property_from_name(name);
+    EXPECT_TRUE(upper_back.ok() && upper_back.value == p) << s;
+    const Result<P> lower_back = property_from_name(lower.c_str());
+    EXPECT_TRUE(lower_back.ok() && lower_back.value == p) << lower;
+  }
+  EXPECT_EQ(property_name(static_cast<P>(kPropertyCount)), nullptr);
+  EXPECT_EQ(property_name(static_cast<P>(255)), nullptr);
+  // A few by hand.
+  EXPECT_STREQ(property_name(P::kMech), "MECH");
+  EXPECT_STREQ(property_name(P::kGrpA), "GRPA");
+  EXPECT_STREQ(property_name(P::kEcMin), "ECMIN");
+  EXPECT_STREQ(property_name(P::kX7), "X7");
+  EXPECT_STREQ(property_name(P::kVolth2), "VOLTH2");
+  EXPECT_STREQ(property_name(P::kA), "A");
+  EXPECT_EQ(property_from_name("IhIt").value, P::kIhit);
+  EXPECT_EQ(property_from_name("t").value, P::kT);
+  // Every entry of every table has a name.
+  for (Role r : {Role::kMotorPuck, Role::kSafetyModule, Role::kForceTorque}) {
+    const PropertyTable t = property_table(r, 175).value;
+    for (std::size_t i = 0; i < t.size; ++i) EXPECT_NE(property_name(t.entries[i].property), nullptr);
+  }
+}
+
+TEST(PropertyNames, UnknownNamesRefused) {
+  for (const char* name : {"", "MECHX", "MEC", "ME CH", " MECH", "MECH ", "X8", "VOLTL3", "TORQ", "AP", "B",
+                           "TENSION", "P\t", "0", "kMech", "mech_"}) {
+    const Result<Property> r = property_from_name(name);
+    EXPECT_EQ(r.status, PS::kUnknownProperty) << '"' << name << '"';
+  }
+  EXPECT_EQ(property_from_name(nullptr).status, PS::kUnknownProperty);
 }
 
 TEST(PropertyTables, ValueEnums) {

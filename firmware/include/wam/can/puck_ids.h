@@ -136,7 +136,184 @@ enum class Property : std::uint8_t {
   kZero, kPen, kSafe, kVl1, kVl2, kTl1, kTl2, kPwr, kIfault,
   // Force/torque sensor.
   kFx, kFy, kFz, kTx, kTy, kTz, kFt, kAx, kAy, kAz, kA,
+  // The rest of the real firmware's tables (libbarrett's property_list: motor VERS >= 175,
+  // safety VERS >= 61, monitor mode), appended so that the values above keep their numbers.
+  // Every puck's common block (ids 6..41 in the motor and safety tables).
+  kAddr, kValue, kPtemp, kOtemp, kBaud, kLock, kDig0, kDig1, kFet0, kFet1, kAna0, kAna1, kTherm,
+  kVlogic, kIlogic, kSg, kFind, kX0, kX1, kX2, kX3, kX4, kX5, kX6, kX7,
+  // Motor pucks.
+  kMcv, kMov, kDp, kDs, kUpsecs, kOd, kMds, kHsg, kLsg, kIvel, kIoff, kMpe, kTenst, kTenso,
+  kHalls, kHallh, kIkp, kIki, kIkcor, kEn, kTie, kLflags, kLctc, kLcvc, kTact, kTactid, kIhit,
+  // Safety module.
+  kVoltl1, kVoltl2, kVolth1, kVolth2, kMaxpwr, kVnom,
+  // A new enumerator needs a name in property_name() (-Wswitch says so) and must stay
+  // contiguous (kPropertyCount's static_assert).
 };
+
+// The property's name as the firmware and libbarrett spell it, upper case ("MECH"); nullptr for
+// a value that is not an enumerator.
+constexpr const char* property_name(Property p) noexcept {
+  using P = Property;
+  switch (p) {
+    case P::kVers: return "VERS";
+    case P::kRole: return "ROLE";
+    case P::kSn: return "SN";
+    case P::kId: return "ID";
+    case P::kError: return "ERROR";
+    case P::kStat: return "STAT";
+    case P::kMode: return "MODE";
+    case P::kTemp: return "TEMP";
+    case P::kVbus: return "VBUS";
+    case P::kImotor: return "IMOTOR";
+    case P::kGrpA: return "GRPA";
+    case P::kGrpB: return "GRPB";
+    case P::kGrpC: return "GRPC";
+    case P::kCmd: return "CMD";
+    case P::kSave: return "SAVE";
+    case P::kLoad: return "LOAD";
+    case P::kDef: return "DEF";
+    case P::kT: return "T";
+    case P::kMt: return "MT";
+    case P::kV: return "V";
+    case P::kMv: return "MV";
+    case P::kP: return "P";
+    case P::kE: return "E";
+    case P::kOt: return "OT";
+    case P::kCt: return "CT";
+    case P::kM: return "M";
+    case P::kMofst: return "MOFST";
+    case P::kIofst: return "IOFST";
+    case P::kMech: return "MECH";
+    case P::kCts: return "CTS";
+    case P::kPidx: return "PIDX";
+    case P::kHold: return "HOLD";
+    case P::kTstop: return "TSTOP";
+    case P::kKp: return "KP";
+    case P::kKd: return "KD";
+    case P::kKi: return "KI";
+    case P::kAccel: return "ACCEL";
+    case P::kJidx: return "JIDX";
+    case P::kIpnm: return "IPNM";
+    case P::kPoles: return "POLES";
+    case P::kJp: return "JP";
+    case P::kJofst: return "JOFST";
+    case P::kEcMax: return "ECMAX";
+    case P::kEcMin: return "ECMIN";
+    case P::kZero: return "ZERO";
+    case P::kPen: return "PEN";
+    case P::kSafe: return "SAFE";
+    case P::kVl1: return "VL1";
+    case P::kVl2: return "VL2";
+    case P::kTl1: return "TL1";
+    case P::kTl2: return "TL2";
+    case P::kPwr: return "PWR";
+    case P::kIfault: return "IFAULT";
+    case P::kFx: return "FX";
+    case P::kFy: return "FY";
+    case P::kFz: return "FZ";
+    case P::kTx: return "TX";
+    case P::kTy: return "TY";
+    case P::kTz: return "TZ";
+    case P::kFt: return "FT";
+    case P::kAx: return "AX";
+    case P::kAy: return "AY";
+    case P::kAz: return "AZ";
+    case P::kA: return "A";
+    case P::kAddr: return "ADDR";
+    case P::kValue: return "VALUE";
+    case P::kPtemp: return "PTEMP";
+    case P::kOtemp: return "OTEMP";
+    case P::kBaud: return "BAUD";
+    case P::kLock: return "LOCK";
+    case P::kDig0: return "DIG0";
+    case P::kDig1: return "DIG1";
+    case P::kFet0: return "FET0";
+    case P::kFet1: return "FET1";
+    case P::kAna0: return "ANA0";
+    case P::kAna1: return "ANA1";
+    case P::kTherm: return "THERM";
+    case P::kVlogic: return "VLOGIC";
+    case P::kIlogic: return "ILOGIC";
+    case P::kSg: return "SG";
+    case P::kFind: return "FIND";
+    case P::kX0: return "X0";
+    case P::kX1: return "X1";
+    case P::kX2: return "X2";
+    case P::kX3: return "X3";
+    case P::kX4: return "X4";
+    case P::kX5: return "X5";
+    case P::kX6: return "X6";
+    case P::kX7: return "X7";
+    case P::kMcv: return "MCV";
+    case P::kMov: return "MOV";
+    case P::kDp: return "DP";
+    case P::kDs: return "DS";
+    case P::kUpsecs: return "UPSECS";
+    case P::kOd: return "OD";
+    case P::kMds: return "MDS";
+    case P::kHsg: return "HSG";
+    case P::kLsg: return "LSG";
+    case P::kIvel: return "IVEL";
+    case P::kIoff: return "IOFF";
+    case P::kMpe: return "MPE";
+    case P::kTenst: return "TENST";
+    case P::kTenso: return "TENSO";
+    case P::kHalls: return "HALLS";
+    case P::kHallh: return "HALLH";
+    case P::kIkp: return "IKP";
+    case P::kIki: return "IKI";
+    case P::kIkcor: return "IKCOR";
+    case P::kEn: return "EN";
+    case P::kTie: return "TIE";
+    case P::kLflags: return "LFLAGS";
+    case P::kLctc: return "LCTC";
+    case P::kLcvc: return "LCVC";
+    case P::kTact: return "TACT";
+    case P::kTactid: return "TACTID";
+    case P::kIhit: return "IHIT";
+    case P::kVoltl1: return "VOLTL1";
+    case P::kVoltl2: return "VOLTL2";
+    case P::kVolth1: return "VOLTH1";
+    case P::kVolth2: return "VOLTH2";
+    case P::kMaxpwr: return "MAXPWR";
+    case P::kVnom: return "VNOM";
+  }
+  return nullptr;
+}
+
+namespace detail {
+// The enumerators are 0, 1, ... without a gap: count them by their names.
+constexpr std::size_t count_properties() noexcept {
+  std::size_t n = 0;
+  while (n <= std::numeric_limits<std::uint8_t>::max() &&
+         property_name(static_cast<Property>(n)) != nullptr)
+    ++n;
+  return n;
+}
+constexpr char ascii_upper(char c) noexcept { return (c >= 'a' && c <= 'z') ? static_cast<char>(c - 'a' + 'A') : c; }
+// a equals b but for the case of ASCII letters (b upper case).
+constexpr bool equal_ignoring_case(const char* a, const char* b) noexcept {
+  for (; *a != '\0' && *b != '\0'; ++a, ++b)
+    if (ascii_upper(*a) != *b) return false;
+  return *a == *b;
+}
+}  // namespace detail
+
+// How many properties there are; Property values 0 .. kPropertyCount - 1 are all enumerators.
+inline constexpr std::size_t kPropertyCount = detail::count_properties();
+static_assert(kPropertyCount == 122, "every enumerator has a name, and there is no gap");
+
+// The property of this name, in any case ("mech", "MECH"); kUnknownProperty for a name no
+// enumerator has, or a null pointer. libbarrett's synonyms (B, TENSION, TORQ, AP) are refused:
+// each property has one name here.
+constexpr Result<Property> property_from_name(const char* name) noexcept {
+  if (name == nullptr) return {ProtocolStatus::kUnknownProperty, Property::kVers};
+  for (std::size_t i = 0; i < kPropertyCount; ++i) {
+    const auto p = static_cast<Property>(i);
+    if (detail::equal_ignoring_case(name, property_name(p))) return {ProtocolStatus::kOk, p};
+  }
+  return {ProtocolStatus::kUnknownProperty, Property::kVers};
+}
 
 struct PropertyEntry {
   Property property;
@@ -168,26 +345,56 @@ inline constexpr std::uint32_t kMotorOldT9 = 50;     // ... within which T is 9 
 inline constexpr std::uint32_t kSafetyFirst = 61;    // safety module, VERS ≥ 61
 }  // namespace vers
 
-// VERS is read before the version (and so the table) is known; it is 0 in every table the
-// spec gives that lists it (VERS ≥ 175 and monitor mode).
+// VERS is read before the version (and so the table) is known; it is 0 in every table that
+// lists it (motor VERS ≥ 175, safety VERS ≥ 61, monitor mode).
 inline constexpr std::uint8_t kVersPropertyId = 0;
 
 namespace tables {
 using E = PropertyEntry;
 using P = Property;
 
-// Motor puck, VERS ≥ 175 (spec §4; id 49 is reserved, P being 32-bit).
-inline constexpr std::array kMotorV175{
-    E{P::kVers, 0},    E{P::kRole, 1},   E{P::kSn, 2},      E{P::kId, 3},     E{P::kError, 4},
-    E{P::kStat, 5},    E{P::kMode, 8},   E{P::kTemp, 9},    E{P::kVbus, 21},  E{P::kImotor, 22},
-    E{P::kGrpA, 26},   E{P::kGrpB, 27},  E{P::kGrpC, 28},   E{P::kCmd, 29},   E{P::kSave, 30},
-    E{P::kLoad, 31},   E{P::kDef, 32},   E{P::kT, 42},      E{P::kMt, 43},    E{P::kV, 44},
-    E{P::kMv, 45},     E{P::kP, 48},     E{P::kE, 52},      E{P::kOt, 54},    E{P::kCt, 56},
-    E{P::kM, 58},      E{P::kMofst, 61}, E{P::kIofst, 62},  E{P::kMech, 66},  E{P::kCts, 68},
-    E{P::kPidx, 70},   E{P::kHold, 77},  E{P::kTstop, 78},  E{P::kKp, 79},    E{P::kKd, 80},
-    E{P::kKi, 81},     E{P::kAccel, 82}, E{P::kJidx, 85},   E{P::kIpnm, 86},  E{P::kPoles, 90},
-    E{P::kJp, 96},     E{P::kJofst, 98}, E{P::kEcMax, 101}, E{P::kEcMin, 102},
+// The two arrays one after the other (a table made of a shared block and its own part).
+template <std::size_t N, std::size_t M>
+constexpr std::array<PropertyEntry, N + M> join(const std::array<PropertyEntry, N>& a,
+                                                const std::array<PropertyEntry, M>& b) noexcept {
+  std::array<PropertyEntry, N + M> r{};
+  for (std::size_t i = 0; i < N; ++i) r[i] = a[i];
+  for (std::size_t i = 0; i < M; ++i) r[N + i] = b[i];
+  return r;
+}
+
+// The real firmware's tables, as libbarrett's generated property_list gives them (the Property
+// enum there and the tables PL_Motor[20], motor VERS >= 175; PL_Safety[8], safety VERS >= 61;
+// PL_Monitor[0], monitor mode). A 32-bit property takes two ids: the next one is reserved
+// (P 48 and 49, MECH 66 and 67, ...), so the gaps are not missing names. libbarrett's synonyms
+// (B = FET0, TENSION = FET1, TORQ = T, AP = P) are not entries of their own.
+
+// Ids 0..41, the same in the motor-puck and safety-module tables.
+inline constexpr std::array kPuckCommon{
+    E{P::kVers, 0},    E{P::kRole, 1},    E{P::kSn, 2},      E{P::kId, 3},      E{P::kError, 4},
+    E{P::kStat, 5},    E{P::kAddr, 6},    E{P::kValue, 7},   E{P::kMode, 8},    E{P::kTemp, 9},
+    E{P::kPtemp, 10},  E{P::kOtemp, 11},  E{P::kBaud, 12},   E{P::kLock, 13},   E{P::kDig0, 14},
+    E{P::kDig1, 15},   E{P::kFet0, 16},   E{P::kFet1, 17},   E{P::kAna0, 18},   E{P::kAna1, 19},
+    E{P::kTherm, 20},  E{P::kVbus, 21},   E{P::kImotor, 22}, E{P::kVlogic, 23}, E{P::kIlogic, 24},
+    E{P::kSg, 25},     E{P::kGrpA, 26},   E{P::kGrpB, 27},   E{P::kGrpC, 28},   E{P::kCmd, 29},
+    E{P::kSave, 30},   E{P::kLoad, 31},   E{P::kDef, 32},    E{P::kFind, 33},   E{P::kX0, 34},
+    E{P::kX1, 35},     E{P::kX2, 36},     E{P::kX3, 37},     E{P::kX4, 38},     E{P::kX5, 39},
+    E{P::kX6, 40},     E{P::kX7, 41},
 };
+// Motor puck, VERS ≥ 175: the common block, then ids 42..108 (spec §4 lists a part of it).
+inline constexpr std::array kMotorV175 = join(kPuckCommon, std::array{
+    E{P::kT, 42},       E{P::kMt, 43},      E{P::kV, 44},       E{P::kMv, 45},      E{P::kMcv, 46},
+    E{P::kMov, 47},     E{P::kP, 48},       E{P::kDp, 50},      E{P::kE, 52},       E{P::kOt, 54},
+    E{P::kCt, 56},      E{P::kM, 58},       E{P::kDs, 60},      E{P::kMofst, 61},   E{P::kIofst, 62},
+    E{P::kUpsecs, 63},  E{P::kOd, 64},      E{P::kMds, 65},     E{P::kMech, 66},    E{P::kCts, 68},
+    E{P::kPidx, 70},    E{P::kHsg, 71},     E{P::kLsg, 72},     E{P::kIvel, 73},    E{P::kIoff, 74},
+    E{P::kMpe, 76},     E{P::kHold, 77},    E{P::kTstop, 78},   E{P::kKp, 79},      E{P::kKd, 80},
+    E{P::kKi, 81},      E{P::kAccel, 82},   E{P::kTenst, 83},   E{P::kTenso, 84},   E{P::kJidx, 85},
+    E{P::kIpnm, 86},    E{P::kHalls, 87},   E{P::kHallh, 88},   E{P::kPoles, 90},   E{P::kIkp, 91},
+    E{P::kIki, 92},     E{P::kIkcor, 93},   E{P::kEn, 94},      E{P::kJp, 96},      E{P::kJofst, 98},
+    E{P::kTie, 100},    E{P::kEcMax, 101},  E{P::kEcMin, 102},  E{P::kLflags, 103}, E{P::kLctc, 104},
+    E{P::kLcvc, 105},   E{P::kTact, 106},   E{P::kTactid, 107}, E{P::kIhit, 108},
+});
 // Motor puck, VERS < 50 and 50 ≤ VERS < 61: only the ids the spec gives for that band.
 inline constexpr std::array kMotorOld{
     E{P::kStat, 5}, E{P::kMode, 8}, E{P::kT, 10}, E{P::kP, 26}, E{P::kCts, 30},
@@ -195,15 +402,17 @@ inline constexpr std::array kMotorOld{
 inline constexpr std::array kMotorOldT9{
     E{P::kStat, 5}, E{P::kMode, 8}, E{P::kT, 9}, E{P::kP, 26}, E{P::kCts, 30},
 };
-// A puck in monitor mode (STAT = 0), any role.
+// A puck in monitor mode (STAT = 0), any role: a small table of its own.
 inline constexpr std::array kMonitor{
-    E{P::kVers, 0}, E{P::kStat, 5}, E{P::kLoad, 10},
+    E{P::kVers, 0}, E{P::kRole, 1}, E{P::kSn, 2},    E{P::kId, 3},   E{P::kError, 4}, E{P::kStat, 5},
+    E{P::kAddr, 6}, E{P::kValue, 7}, E{P::kLock, 8}, E{P::kSave, 9}, E{P::kLoad, 10},
 };
-// Safety module, VERS ≥ 61.
-inline constexpr std::array kSafetyV61{
-    E{P::kZero, 42}, E{P::kPen, 43}, E{P::kSafe, 44}, E{P::kVl1, 45},   E{P::kVl2, 46},
-    E{P::kTl1, 47},  E{P::kTl2, 48}, E{P::kPwr, 53},  E{P::kIfault, 55},
-};
+// Safety module, VERS ≥ 61: the common block, then ids 42..56.
+inline constexpr std::array kSafetyV61 = join(kPuckCommon, std::array{
+    E{P::kZero, 42},   E{P::kPen, 43},    E{P::kSafe, 44},   E{P::kVl1, 45},    E{P::kVl2, 46},
+    E{P::kTl1, 47},    E{P::kTl2, 48},    E{P::kVoltl1, 49}, E{P::kVoltl2, 50}, E{P::kVolth1, 51},
+    E{P::kVolth2, 52}, E{P::kPwr, 53},    E{P::kMaxpwr, 54}, E{P::kIfault, 55}, E{P::kVnom, 56},
+});
 // Force/torque sensor (no version band given).
 inline constexpr std::array kForceTorque{
     E{P::kFx, 48}, E{P::kFy, 49}, E{P::kFz, 50}, E{P::kTx, 51}, E{P::kTy, 52}, E{P::kTz, 53},
@@ -227,6 +436,7 @@ constexpr bool consistent(const std::array<PropertyEntry, N>& t) noexcept {
 }
 static_assert(consistent(kMotorV175) && consistent(kMotorOld) && consistent(kMotorOldT9) &&
               consistent(kMonitor) && consistent(kSafetyV61) && consistent(kForceTorque));
+static_assert(kMotorV175.size() == 96 && kSafetyV61.size() == 57 && kMonitor.size() == 11);
 }  // namespace tables
 
 // The table of a node with this ROLE and VERS.
