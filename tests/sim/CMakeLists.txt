@@ -23,6 +23,8 @@ wam_test(test_memory_bus LABELS sim can)
 target_link_libraries(test_memory_bus PRIVATE wam::sim)
 wam_test(test_virtual_wam LABELS sim can)
 target_link_libraries(test_virtual_wam PRIVATE wam::sim)
+wam_test(test_puck_properties LABELS sim can)
+target_link_libraries(test_puck_properties PRIVATE wam::sim)
 
 wam_test(test_bus_master LABELS sim can)
 target_link_libraries(test_bus_master PRIVATE wam::sim)
