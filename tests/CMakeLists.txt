@@ -49,7 +49,12 @@ if(WAM_BUILD_TESTS)
 
   # Zero heap allocations through a control tick: Eigen's runtime check plus a counting
   # operator new and a --wrap'ed malloc family (only this executable's own calls are wrapped,
-  # which is every call the inlined core makes).
+  # which is every call the inlined core makes). Not in the sanitizer build (WAM_SANITIZED, the
+  # asan preset): whether the tick allocates does not depend on the sanitizers, the release and
+  # debug builds run it, and this file compiles its own copy of the whole core, the most
+  # expensive file of that build (320 s of compiler time under ASan; CI's time, README).
+  option(WAM_SANITIZED "This build is the sanitizer build (asan preset): skip what sanitizers add nothing to" OFF)
+  if(NOT WAM_SANITIZED)
   wam_test(test_no_alloc LABELS core alloc)
   target_compile_definitions(test_no_alloc PRIVATE EIGEN_RUNTIME_NO_MALLOC)
   # Its replacement operator new/delete are malloc/free on purpose; GCC 12 at -O1 (the asan
@@ -58,6 +63,7 @@ if(WAM_BUILD_TESTS)
   target_link_options(test_no_alloc PRIVATE
     -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc -Wl,--wrap=free
     -Wl,--wrap=aligned_alloc -Wl,--wrap=posix_memalign)
+  endif()
 
   add_subdirectory(sim)
   add_subdirectory(can)
