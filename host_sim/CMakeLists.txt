@@ -36,6 +36,7 @@ add_library(wam_sim STATIC
   src/fault_campaign.cpp
   src/virtual_wam.cpp
   src/puck_properties.cpp
+  src/pendant_fifo.cpp
   src/can_server.cpp
 )
 add_library(wam::sim ALIAS wam_sim)

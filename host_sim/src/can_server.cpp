@@ -13,7 +13,7 @@ namespace wam::sim {
 const char* serve_end_name(ServeEnd e) {
   switch (e) {
     case ServeEnd::kRunning: return "running";
-    case ServeEnd::kMasterDone: return "the bus master put the arm idle";
+    case ServeEnd::kMasterDone: return "the bus masters drove the arm and put it idle";
     case ServeEnd::kWatchdog: return "the torque watchdog tripped (no torque frame in time)";
     case ServeEnd::kDiverged: return "the plant diverged or left the joint limits by more than 0.5 rad";
   }
@@ -26,7 +26,8 @@ VirtualWamServer::VirtualWamServer(const SimConfig& c, TimeMode mode, can::CanTr
 }
 
 std::unique_ptr<VirtualWamServer> VirtualWamServer::create(const SimConfig& c, TimeMode mode, can::CanTransport& port,
-                                                           std::ostream* csv, std::string* error) {
+                                                           std::ostream* csv, std::string* error,
+                                                           const ServeOptions& options) {
   auto fail = [&](const std::string& m) -> std::unique_ptr<VirtualWamServer> {
     if (error) *error = m;
     return nullptr;
@@ -52,6 +53,10 @@ std::unique_ptr<VirtualWamServer> VirtualWamServer::create(const SimConfig& c, T
   vc.sensors = c.sensors;
   vc.drive_noise_nm = c.drive_noise_nm;
   vc.seed = c.seed;
+  vc.zeroed = options.zeroed;
+  vc.pendant = options.pendant;
+  if (options.masters < 0) return fail("masters must be >= 0");
+  s->max_masters_ = options.masters;
   const std::string verr = validate(vc);
   if (!verr.empty()) return fail("virtual WAM: " + verr);
   s->wam_ = std::make_unique<VirtualWam>(*s->plant_, port, vc);
@@ -126,8 +131,14 @@ int VirtualWamServer::step(double now_s) {
   if (end_ != ServeEnd::kRunning && end_ != ServeEnd::kMasterDone) return 0;
   const int n = mode_ == TimeMode::kRealTime ? wam_->tick_wall(now_s) : wam_->poll();
   if (end_ != ServeEnd::kRunning) return n;
+  if (!wam_->braked()) {
+    driving_ = true;
+  } else if (driving_) {
+    driving_ = false;
+    ++masters_done_;
+  }
   if (wam_->faults().watchdog_latched) end_ = ServeEnd::kWatchdog;
-  else if (torque_seen_ && wam_->braked()) end_ = ServeEnd::kMasterDone;
+  else if (max_masters_ > 0 && masters_done_ >= max_masters_) end_ = ServeEnd::kMasterDone;
   return n;
 }
 

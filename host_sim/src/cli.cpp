@@ -100,7 +100,10 @@ Serving the simulated WAM on CAN (host-in-the-loop; the controller is then the b
 e.g. wam-ctrl, and --controller/--compare do not apply):
   --can IFACE           serve the four motor pucks, the F/T sensor and the safety module on the
                         SocketCAN interface IFACE (vcan0, can0); log.csv gets one row per packed-
-                        torque frame; ends when the master puts the arm idle again
+                        torque frame (the first master's task is scored). Like a real WAM it
+                        stays on the bus when a master puts the arm idle: the run ends when the
+                        bus has been silent for --wait seconds after a master, after --masters N
+                        masters, or on SIGINT/SIGTERM
   --slcan SPEC          the same on an SLCAN line: a USB-serial CAN adapter (/dev/ttyACM0), a pty,
                         unix:PATH (connect) or listen:PATH (wait up to --wait for the master, e.g.
                         wam-ctrl --slcan unix:PATH, or the processor-in-the-loop firmware's QEMU)
@@ -112,7 +115,21 @@ e.g. wam-ctrl, and --controller/--compare do not apply):
                         path (the paper's experiment alone)
   --time MODE           lockstep (default: the plant advances one control period per torque
                         frame) or realtime (the plant follows the wall clock)
-  --wait S              give up when no bus master has spoken within S seconds (default 10)
+  --wait S              give up when no bus master has spoken within S seconds (default 10); end
+                        the run when the bus has been silent that long after one
+  --masters N           end the run once N masters have driven the arm and put it idle (their
+                        shutdown, Shift-Idle, E-stop or a safety fault); 0 (default): never
+  --pendant SCRIPT      the operator at the pendant: auto (default: Shift-Activate whenever a
+                        master is waiting for it: the safety module IDLE, pucks 1-4 awake, and the
+                        master polls the safety module's MODE), manual (only --pendant-fifo), or
+                        comma-separated presses activate|idle|estop|release, each at once when
+                        it can act or at @T seconds of simulated time, optionally after "auto,"
+                        (e.g. auto,estop@3.5 or activate,idle@2,activate)
+  --pendant-fifo PATH   a FIFO (created if missing) whose lines activate, idle, estop, release
+                        press the buttons while the WAM runs
+  --unzeroed            the arm was not zeroed since power-up: the safety module's ZERO reads 0
+                        and each puck's P reads its MECH (the count within one motor revolution)
+                        until a master zeroes it (SET P, SET ZERO = 1)
   --candump FILE        write every frame the virtual WAM hears and sends (candump -l format)
   --silent-after S      a broken link: after S seconds of the virtual WAM's time it answers
                         nothing more (it still hears, logs and obeys), as when the line from
@@ -165,13 +182,19 @@ bool parse_cli(const std::vector<std::string>& args, CliOptions* o, std::string*
     if (a == "--progress") { o->progress = 1; continue; }
     if (a == "--no-progress") { o->progress = 0; continue; }
     if (a == "--quiet") { o->quiet = true; continue; }
+    if (a == "--unzeroed") {
+      serve_only = a;
+      o->serve.zeroed = false;
+      continue;
+    }
     if (!next_value(args, i,
                     {"--controller", "--scenario", "--task", "--duration", "--control-rate", "--plant-rate",
                      "--gain-scale", "--seed", "--contact", "--baumgarte", "--stiffness", "--damping", "--friction",
                      "--noise", "--ripple", "--ripple-periods", "--coulomb", "--viscous", "--mass-scale",
                      "--rotor-scale", "--model-rotor-scale", "--payload", "--model-payload", "--elbow-mass",
                      "--model-elbow-mass", "--ft-noise", "--sensor-delay", "--velocity-cutoff", "--out", "--can", "--slcan",
-                     "--time", "--wait", "--sequence", "--candump", "--silent-after", "--fault"},
+                     "--time", "--wait", "--sequence", "--candump", "--silent-after", "--fault", "--masters",
+                     "--pendant", "--pendant-fifo"},
                     error))
       return false;
     const std::string& v = args[i];
@@ -284,6 +307,19 @@ bool parse_cli(const std::vector<std::string>& args, CliOptions* o, std::string*
     } else if (a == "--fault") {
       serve_only = a;
       if (!parse_fault_spec(v, &o->faults, error)) return false;
+    } else if (a == "--masters") {
+      can_only = a;
+      int n = 0;
+      if (!to_int(v, &n) || n > 1000000) return bad_value("expected a count >= 0");
+      o->serve.masters = n;
+    } else if (a == "--pendant") {
+      serve_only = a;
+      std::string perr;
+      if (!parse_pendant_script(v, &o->serve.pendant, &perr)) return bad_value(perr.c_str());
+    } else if (a == "--pendant-fifo") {
+      can_only = a;
+      if (v.empty() || v.size() > 200) return bad_value("expected a path");
+      o->pendant_fifo = v;
     }
   }
   if (duration > 0.0) c.task.duration_s = duration;  // whichever order --task and --duration came in

@@ -35,6 +35,13 @@ start).
 
 Commands on stdin (one per line): start, idle (stop now: zero torque, IDLE), status.
 
+The operator (a real WAM, and wam-sim --can's virtual one): the WAM's safety module must be
+IDLE (release the E-stop, press Shift-Idle on the pendant). After 'start' the control loop runs
+with the pucks still IDLE and wam-ctrl asks for Shift-Activate: press it on the pendant and the
+arm is held at once and the task begins. Shift-Idle or the E-stop stops the task immediately
+(zero torque, IDLE); run wam-ctrl again to restart. An arm not zeroed since power-up is refused
+unless you have put it at a known pose and say so (--zero-at-home, --zero-at).
+
   --can IFACE           SocketCAN interface (can0, vcan0)
   --replay FILE         or a recorded bus played back: the arm's replies of a candump -l log taken
                         at the arm's side (wam-sim --candump), handed up as the application asks
@@ -57,6 +64,15 @@ Commands on stdin (one per line): start, idle (stop now: zero torque, IDLE), sta
   --max-missed N        missed ticks in a row before MODE = IDLE and stop (default 5)
   --max-late N          real time: a tick so late that N periods passed stops the task (default 5)
   --no-ft               run without the F/T sensor (the force loop then sees zero)
+  --activate-wait S     give up when nobody presses Shift-Activate within S seconds of 'start'
+                        (default 0: wait for the operator)
+  --zero-at-home        the arm is at the WAM's home pose (0, -2, 0, 3.13 rad): zero it there
+                        if the safety module says it is not zeroed
+  --zero-at Q           the same at the pose Q = q1,q2,q3,q4 (rad)
+  --velocity-limit V    the safety module's velocity fault, m/s at the elbow and the tool
+                        (VL2; VL1 = 0.9 V; default 2.5)
+  --bench               no safety module required (a bench without one): wam-ctrl then sets
+                        MODE = TORQUE itself
   --out DIR             output directory (default out/wam-ctrl): ctrl.csv, summary.json, bus.log
   --candump FILE        write the bus log (candump -l format, canplayer replays it) to FILE
                         instead of DIR/bus.log
@@ -95,9 +111,15 @@ bool parse_ctrl_cli(const std::vector<std::string>& args, CtrlOptions* o, std::s
     if (a == "--no-log") { o->write_log = false; continue; }
     if (a == "--quiet") { o->quiet = true; continue; }
     if (a == "--autostart") { o->autostart = true; continue; }
+    if (a == "--bench") { o->master.require_safety_module = false; continue; }
+    if (a == "--zero-at-home") {
+      o->master.zero_at_pose = true;
+      o->master.zero_pose_rad = wam4::kHomeRad;
+      continue;
+    }
     if (!next_value(args, i,
                     {"--can", "--slcan", "--replay", "--sequence", "--task", "--duration", "--rate", "--time", "--reply-timeout", "--max-missed", "--max-late", "--out",
-                     "--candump"},
+                     "--candump", "--activate-wait", "--zero-at", "--velocity-limit"},
                     error))
       return false;
     const std::string& v = args[i];
@@ -135,6 +157,18 @@ bool parse_ctrl_cli(const std::vector<std::string>& args, CtrlOptions* o, std::s
     } else if (a == "--reply-timeout") {
       if (!to_int(v, &n) || n < 1 || n > 10000000) return bad_value("expected microseconds within [1, 1e7]");
       o->master.reply_timeout_us = static_cast<std::uint32_t>(n);
+    } else if (a == "--activate-wait") {
+      if (!to_double(v, &d) || d < 0.0 || d > 86400.0) return bad_value("expected seconds within [0, 86400]");
+      o->activate_wait_s = d;
+    } else if (a == "--zero-at") {
+      Vec4d q;
+      if (!to_vec4(v, &q) || !q.allFinite() || (q.array().abs() > 10.0).any())
+        return bad_value("expected four joint angles q1,q2,q3,q4 in rad");
+      o->master.zero_at_pose = true;
+      for (int j = 0; j < 4; ++j) o->master.zero_pose_rad[static_cast<std::size_t>(j)] = q(j);
+    } else if (a == "--velocity-limit") {
+      if (!to_double(v, &d) || d <= 0.0 || d > 10.0) return bad_value("expected m/s within (0, 10]");
+      o->master.velocity_fault_m_s = d;
     } else if (a == "--max-missed") {
       if (!to_int(v, &n) || n < 2 || n > 1000) return bad_value("expected an integer within [2, 1000]");
       o->master.max_missed_ticks = n;
@@ -359,6 +393,7 @@ void run_with(BusRecorder& bus, const CtrlOptions& o, std::ostream* csv, const s
   ac.idle_when_done = true;
   ac.max_late_periods = o.max_late_periods;
   ac.lockstep = !o.realtime;
+  ac.activate_wait_ticks = static_cast<std::uint32_t>(std::lround(o.activate_wait_s * o.rate_hz));
   HostTicks ticks(o.realtime, 1.0 / o.rate_hz);
   HostClock clock;
   HostConsole console(o.quiet, o.autostart, stop);

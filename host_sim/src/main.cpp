@@ -18,6 +18,7 @@
 #include "wam/sim/ctrl_app.h"
 #include "wam/sim/fault_plan.h"
 #include "wam/sim/memory_bus.h"
+#include "wam/sim/pendant_fifo.h"
 #include "wam/sim/slcan_port.h"
 #include "wam/sim/socketcan.h"
 
@@ -219,10 +220,16 @@ int serve_can(const CliOptions& o, const fs::path& dir) {
     }
   }
   const TimeMode mode = o.can_realtime ? TimeMode::kRealTime : TimeMode::kLockstep;
-  std::unique_ptr<VirtualWamServer> srv = VirtualWamServer::create(o.sim, mode, port, o.write_log ? &csv : nullptr, &error);
+  std::unique_ptr<VirtualWamServer> srv =
+      VirtualWamServer::create(o.sim, mode, port, o.write_log ? &csv : nullptr, &error, o.serve);
   if (!srv) {
     std::cerr << "wam-sim: " << error << "\n";
     return 1;
+  }
+  PendantFifo fifo;
+  if (!o.pendant_fifo.empty() && !fifo.open(o.pendant_fifo, &error)) {
+    std::cerr << "wam-sim: " << error << "\n";
+    return 2;
   }
   struct sigaction sa{};
   sa.sa_handler = on_signal;
@@ -238,8 +245,8 @@ int serve_can(const CliOptions& o, const fs::path& dir) {
   int rc = 0;
   bool reset_done = false;
   std::string why;
-  // After the master has put the arm idle, the pucks answer for a moment more (its read-back of
-  // MODE), until the bus has been quiet for kGraceS.
+  // After the last master (--masters) has put the arm idle, the pucks answer for a moment more
+  // (its read-back of MODE), until the bus has been quiet for kGraceS.
   constexpr double kGraceS = 0.25;
   while (!g_stop && (srv->end() == ServeEnd::kRunning ||
                      (srv->end() == ServeEnd::kMasterDone && monotonic_s() - last_frame < kGraceS))) {
@@ -252,6 +259,11 @@ int serve_can(const CliOptions& o, const fs::path& dir) {
     const double now = monotonic_s();
     if (bridge) bridge->set_time(srv->wam().time());
     if (due_puck_reset(o.faults, srv->wam().time(), &reset_done)) srv->reset_puck(o.faults.reset_puck);
+    if (fifo.is_open()) {
+      PendantButton b;
+      while (fifo.next(&b)) srv->press(b);
+      if (!fifo.error().empty()) std::cerr << "wam-sim: pendant FIFO: " << fifo.error() << "\n";
+    }
     srv->step(now);
     side.sil.check(srv->wam().time(), o.silent_after_s);
     const long f = srv->wam().counters().frames_received;
@@ -268,10 +280,14 @@ int serve_can(const CliOptions& o, const fs::path& dir) {
       break;
     }
     if (srv->master_seen() && now - last_frame > o.can_wait_s) {
-      char b[160];
-      std::snprintf(b, sizeof b, "the bus master went silent for %.3g s before putting the arm idle", o.can_wait_s);
-      why = b;
-      rc = 1;
+      // The bus is quiet: the end of the run, a good one if a master drove the arm and idled it.
+      if (srv->driving() || srv->masters_done() == 0) {
+        char b[200];
+        std::snprintf(b, sizeof b, "the bus master went silent for %.3g s %s", o.can_wait_s,
+                      srv->driving() ? "while the arm was in TORQUE" : "without having driven the arm");
+        why = b;
+        rc = 1;
+      }
       break;
     }
   }
@@ -335,7 +351,7 @@ int run_membus(const CliOptions& o, const fs::path& dir) {
   }
   std::string error;
   std::unique_ptr<VirtualWamServer> srv =
-      VirtualWamServer::create(o.sim, TimeMode::kLockstep, side.sil, o.write_log ? &csv : nullptr, &error);
+      VirtualWamServer::create(o.sim, TimeMode::kLockstep, side.sil, o.write_log ? &csv : nullptr, &error, o.serve);
   if (!srv) {
     std::cerr << "wam-sim: " << error << "\n";
     return 1;
@@ -359,6 +375,7 @@ int run_membus(const CliOptions& o, const fs::path& dir) {
   co.sequence.path_only = o.membus_path_only;
   co.autostart = true;
   co.realtime = false;
+  co.activate_wait_s = 10.0;  // lockstep: 10 s of simulated ticks without an Activate (--pendant manual) end it
   co.use_float = o.sim.use_float;
   co.rate_hz = o.sim.control_rate_hz;
   co.quiet = true;

@@ -3,9 +3,14 @@
 // are the codec's.
 #include "wam/sim/virtual_wam.h"
 
+#include <algorithm>
+#include <climits>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+
+#include "wam/core/kinematics.h"
+#include "wam/sim/puck_properties.h"
 
 namespace wam::sim {
 
@@ -34,7 +39,96 @@ std::int16_t saturate_int16(double v) {
   return static_cast<std::int16_t>(r);
 }
 
+// PEN (libbarrett's SafetyModule::getPendantState): parameter states, seven-segment characters.
+constexpr std::int32_t kParamSafe = 1, kParamWarning = 2, kParamFault = 4;
+constexpr std::int32_t kSegA = 0x77, kSeg0 = 0x3f, kSegE = 0x79, kSegH = 0x76, kSegL = 0x38;
+
+// The speed of point x, carried by the links before joint `moved_by` + 1 (joints 1..moved_by
+// move it), for joint rates dq: Σ z_{i-1} × (x − o_{i-1}) q̇_i.
+double point_speed(const ForwardKinematics<double, 4>& fk, const Vec3d& x, int moved_by, const Vec4d& dq) {
+  Vec3d v = Vec3d::Zero();
+  for (int i = 0; i < moved_by; ++i) {
+    const Pose<double>& f = fk.frame[static_cast<std::size_t>(i)];
+    v += f.R.col(2).cross(x - f.p) * dq(i);
+  }
+  return v.norm();
+}
+
 }  // namespace
+
+const char* pendant_button_name(PendantButton b) {
+  switch (b) {
+    case PendantButton::kShiftActivate: return "activate";
+    case PendantButton::kShiftIdle: return "idle";
+    case PendantButton::kEStop: return "estop";
+    case PendantButton::kEStopRelease: return "release";
+  }
+  return "?";
+}
+
+const char* safety_fault_name(SafetyFault f) {
+  switch (f) {
+    case SafetyFault::kNone: return "none";
+    case SafetyFault::kHeartbeat: return "heartbeat (no position request in time)";
+    case SafetyFault::kVelocity: return "velocity (beyond VL2)";
+    case SafetyFault::kTorque: return "torque (beyond TL2)";
+  }
+  return "?";
+}
+
+bool parse_pendant_script(const std::string& text, PendantScript* out, std::string* error) {
+  auto fail = [&](const std::string& m) {
+    if (error) *error = m;
+    return false;
+  };
+  PendantScript s;
+  s.auto_activate = false;
+  if (text == "auto") {
+    s.auto_activate = true;
+    *out = s;
+    return true;
+  }
+  if (text == "manual") {
+    *out = s;
+    return true;
+  }
+  std::size_t pos = 0;
+  bool first = true;
+  double last_t = -1.0;
+  while (pos <= text.size()) {
+    const std::size_t comma = text.find(',', pos);
+    const std::string item = text.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
+    pos = comma == std::string::npos ? text.size() + 1 : comma + 1;
+    if (item.empty()) return fail("an empty action in the pendant script '" + text + "'");
+    if (first && item == "auto") {
+      s.auto_activate = true;
+      first = false;
+      continue;
+    }
+    first = false;
+    const std::size_t at = item.find('@');
+    const std::string name = item.substr(0, at);
+    PendantAction a;
+    if (name == "activate") a.button = PendantButton::kShiftActivate;
+    else if (name == "idle") a.button = PendantButton::kShiftIdle;
+    else if (name == "estop") a.button = PendantButton::kEStop;
+    else if (name == "release") a.button = PendantButton::kEStopRelease;
+    else return fail("unknown pendant action '" + name + "' (activate, idle, estop, release, optionally @SECONDS)");
+    if (at != std::string::npos) {
+      const std::string ts = item.substr(at + 1);
+      char* end = nullptr;
+      const double t = std::strtod(ts.c_str(), &end);
+      if (ts.empty() || end == nullptr || *end != '\0' || !std::isfinite(t) || t < 0.0)
+        return fail("pendant action '" + item + "': the time after @ must be seconds >= 0");
+      if (t < last_t) return fail("pendant action '" + item + "': the times must not decrease");
+      a.at_s = t;
+      last_t = t;
+    }
+    s.actions.push_back(a);
+  }
+  *out = s;
+  return true;
+}
 
 std::string validate(const VirtualWamConfig& c) {
   std::ostringstream e;
@@ -48,6 +142,11 @@ std::string validate(const VirtualWamConfig& c) {
   if (!std::isfinite(c.watchdog_timeout_s) || !(c.watchdog_timeout_s > 0.0)) e << "watchdog timeout must be > 0; ";
   if (!c.drive_noise_nm.allFinite() || (c.drive_noise_nm.array() < 0.0).any() || (c.drive_noise_nm.array() > 100.0).any())
     e << "drive noise must be within [0, 100] N m; ";
+  if (!std::isfinite(c.heartbeat_timeout_s) || !(c.heartbeat_timeout_s > 0.0)) e << "heartbeat timeout must be > 0; ";
+  const SafetyLimits& l = c.safety_defaults;
+  if (l.vl1 < 0 || l.vl2 < 0 || l.tl1 < 0 || l.tl2 < 0) e << "safety limits must be >= 0; ";
+  for (const PendantAction& a : c.pendant.actions)
+    if (!std::isfinite(a.at_s)) e << "pendant action times must be finite; ";
   const std::string s_err = validate(c.sensors);
   if (!s_err.empty()) e << s_err << "; ";
   std::string s = e.str();
@@ -71,6 +170,11 @@ VirtualWam::VirtualWam(Plant& plant, can::CanTransport& port, const VirtualWamCo
     pucks_[i].pidx = static_cast<std::int32_t>(i) + 1;
   }
   configure_conversion();
+  safety_mode_ = cfg_.safety_initial_mode;
+  limits_ = cfg_.safety_defaults;
+  zero_ = cfg_.zeroed || !cfg_.safety_module_present;
+  if (!cfg_.zeroed)
+    for (int p = 1; p <= kPucks; ++p) lose_position(p);
 }
 
 // ---- state ----------------------------------------------------------------------------------
@@ -119,6 +223,26 @@ std::uint8_t VirtualWam::motor_id(Property p) const {
   return r.ok() ? r.value : 0xFF;
 }
 
+std::int32_t VirtualWam::true_counts(int puck) const {
+  return conv_.joint_to_counts(plant_.q()).counts[static_cast<std::size_t>(puck - 1)];
+}
+
+std::int32_t VirtualWam::reported_counts(int puck) const {
+  if (puck < 1 || puck > kPucks) return 0;
+  // Beyond 32 bits after a wild SET P: the top or bottom (the 22-bit reply then fails to encode,
+  // counted as a send failure: nothing garbled goes out).
+  const std::int64_t v = true_counts(puck) + pucks_[static_cast<std::size_t>(puck - 1)].p_offset;
+  return static_cast<std::int32_t>(std::clamp<std::int64_t>(v, INT32_MIN, INT32_MAX));
+}
+
+void VirtualWam::lose_position(int puck) {
+  // P reads the absolute encoder's count within one motor revolution (MECH) again.
+  Puck& p = pucks_[static_cast<std::size_t>(puck - 1)];
+  const std::int32_t c = true_counts(puck);
+  const std::int32_t mech = ((c % p.cts) + p.cts) % p.cts;
+  p.p_offset = mech - c;
+}
+
 void VirtualWam::reset_puck(int puck) {
   if (puck < 1 || puck > kPucks) return;
   const auto i = static_cast<std::size_t>(puck - 1);
@@ -129,7 +253,155 @@ void VirtualWam::reset_puck(int puck) {
   p.pidx = puck;
   held_units_[i] = 0;
   configure_conversion();
+  lose_position(puck);
+  if (cfg_.safety_module_present) zero_ = false;  // that puck's position is lost: the arm is not zeroed
+  host_waiting_ = false;
   ++counters_.puck_resets;
+}
+
+// ---- the safety module and the pendant -------------------------------------------------------
+
+bool VirtualWam::activatable() const {
+  if (!cfg_.safety_module_present || safety_stat_ != kStatReady) return false;
+  if (safety_mode_ != can::SafetyMode::kIdle || fault_ != SafetyFault::kNone || estop_held_) return false;
+  for (const Puck& p : pucks_)
+    if (p.stat != kStatReady) return false;
+  return true;
+}
+
+void VirtualWam::activate_pucks() {
+  if (!any_torque()) last_torque_t_ = t_;  // the pucks' torque watchdog starts counting now
+  for (std::size_t i = 0; i < pucks_.size(); ++i) {
+    if (pucks_[i].stat != kStatReady) continue;
+    pucks_[i].mode = MotorMode::kTorque;
+    held_units_[i] = 0;
+  }
+}
+
+void VirtualWam::idle_pucks() {
+  for (std::size_t i = 0; i < pucks_.size(); ++i) {
+    pucks_[i].mode = MotorMode::kIdle;
+    held_units_[i] = 0;
+  }
+}
+
+void VirtualWam::estop() {
+  safety_mode_ = can::SafetyMode::kEStop;
+  ++counters_.estops;
+  // The motor pucks lose power: power-up state, positions lost, the arm no longer zeroed.
+  const long resets = counters_.puck_resets;
+  for (int p = 1; p <= kPucks; ++p) reset_puck(p);
+  counters_.puck_resets = resets;
+  zero_ = false;
+  host_waiting_ = false;
+  warn_velocity_ = warn_torque_ = SafetyFault::kNone;
+}
+
+void VirtualWam::safety_fault(SafetyFault f) {
+  if (safety_mode_ != can::SafetyMode::kActive) return;
+  fault_ = f;
+  idle_pucks();
+  safety_mode_ = can::SafetyMode::kEStop;  // reads as E-stop until Shift-Idle
+  ++counters_.safety_faults;
+}
+
+void VirtualWam::press(PendantButton b) {
+  if (!cfg_.safety_module_present) return;
+  switch (b) {
+    case PendantButton::kShiftActivate:
+      if (!activatable()) return;
+      activate_pucks();
+      safety_mode_ = can::SafetyMode::kActive;
+      last_position_request_t_ = t_;  // the heartbeat counts from now
+      host_waiting_ = false;
+      ++counters_.activations;
+      return;
+    case PendantButton::kShiftIdle:
+      if (safety_mode_ == can::SafetyMode::kActive) {
+        idle_pucks();
+        safety_mode_ = can::SafetyMode::kIdle;
+        ++counters_.safety_idles;
+      } else if (safety_mode_ == can::SafetyMode::kEStop && !estop_held_) {
+        safety_mode_ = can::SafetyMode::kIdle;
+        fault_ = SafetyFault::kNone;
+      }
+      warn_velocity_ = warn_torque_ = SafetyFault::kNone;
+      return;
+    case PendantButton::kEStop:
+      estop_held_ = true;
+      estop();
+      return;
+    case PendantButton::kEStopRelease: estop_held_ = false; return;
+  }
+}
+
+void VirtualWam::run_pendant(bool mode_poll) {
+  if (!cfg_.safety_module_present) return;
+  if (!activatable()) host_waiting_ = false;
+  const std::vector<PendantAction>& acts = cfg_.pendant.actions;
+  while (next_action_ < acts.size()) {
+    const PendantAction& a = acts[next_action_];
+    bool now = false;
+    if (a.at_s >= 0.0) {
+      now = t_ + 1e-12 >= a.at_s;
+    } else {
+      switch (a.button) {
+        case PendantButton::kShiftActivate: now = mode_poll && activatable() && host_waiting_; break;
+        case PendantButton::kShiftIdle:
+          now = safety_mode_ == can::SafetyMode::kActive || (safety_mode_ == can::SafetyMode::kEStop && !estop_held_);
+          break;
+        case PendantButton::kEStop:
+        case PendantButton::kEStopRelease: now = true; break;
+      }
+    }
+    if (!now) break;
+    press(a.button);
+    ++next_action_;
+  }
+  if (mode_poll && cfg_.pendant.auto_activate && activatable() && host_waiting_) press(PendantButton::kShiftActivate);
+}
+
+void VirtualWam::check_heartbeat() {
+  if (safety_mode_ != can::SafetyMode::kActive) return;
+  if (t_ - last_position_request_t_ >= cfg_.heartbeat_timeout_s - 1e-12) safety_fault(SafetyFault::kHeartbeat);
+}
+
+void VirtualWam::check_velocity() {
+  if (safety_mode_ != can::SafetyMode::kActive) {
+    warn_velocity_ = SafetyFault::kNone;
+    return;
+  }
+  if (ifault_ > 0) {  // libbarrett's ignoreNextVelocityFault: after a SET P the positions jump
+    --ifault_;
+    return;
+  }
+  // The elbow (joint 4's origin, moved by joints 1–3) and the tool point (all four joints).
+  const ForwardKinematics<double, 4> fk = forward_kinematics(plant_.model(), plant_.q());
+  const double v = std::max(point_speed(fk, fk.frame[3].p, 3, plant_.dq()), point_speed(fk, fk.tool.p, 4, plant_.dq()));
+  const double v_units = v * 4096.0;
+  warn_velocity_ = limits_.vl1 > 0 && v_units > limits_.vl1 ? SafetyFault::kVelocity : SafetyFault::kNone;
+  if (limits_.vl2 > 0 && v_units > limits_.vl2) safety_fault(SafetyFault::kVelocity);
+}
+
+std::int32_t VirtualWam::pendant_state() const {
+  std::int32_t pen = 0;
+  if (!estop_held_) pen |= 3 << 26;  // bits 27–26: 00 the E-stop held, 11 no button
+  if (safety_mode_ == can::SafetyMode::kActive) pen |= 1 << 25;
+  if (safety_mode_ == can::SafetyMode::kIdle) pen |= 1 << 24;
+  std::int32_t seg = kSeg0;
+  if (fault_ == SafetyFault::kHeartbeat) seg = kSegH;
+  else if (fault_ != SafetyFault::kNone) seg = kSegL;
+  else if (safety_mode_ == can::SafetyMode::kEStop) seg = kSegE;
+  else if (safety_mode_ == can::SafetyMode::kActive) seg = kSegA;
+  pen |= seg << 16;
+  auto param = [&](SafetyFault kind, SafetyFault warn) {
+    if (fault_ == kind) return kParamFault;
+    return warn == kind ? kParamWarning : kParamSafe;
+  };
+  const std::int32_t params[5] = {param(SafetyFault::kVelocity, warn_velocity_), param(SafetyFault::kTorque, warn_torque_),
+                                  kParamSafe, param(SafetyFault::kHeartbeat, SafetyFault::kNone), kParamSafe};
+  for (int i = 0; i < 5; ++i) pen |= params[i] << (3 * i);
+  return pen;
 }
 
 // ---- time -----------------------------------------------------------------------------------
@@ -147,6 +419,8 @@ void VirtualWam::check_watchdog() {
 
 void VirtualWam::step_once(double h) {
   check_watchdog();
+  check_heartbeat();
+  run_pendant(false);
   if (braked()) {
     // Brake: q held exactly, velocity zeroed once (the plant is not integrated).
     if (plant_.dq().squaredNorm() != 0.0) plant_.reset(plant_.q(), Vec4d::Zero());
@@ -173,6 +447,8 @@ void VirtualWam::advance(double dt_s) {
   for (long k = 0; k < n; ++k) step_once(h);
   t_ = t_end;  // no accumulated rounding
   check_watchdog();
+  check_heartbeat();
+  run_pendant(false);
 }
 
 void VirtualWam::run_until(double t_s) {
@@ -267,6 +543,11 @@ void VirtualWam::handle(const CanFrame& f) {
     for (int p = 1; p <= kPucks; ++p) motor_message(p, m);
   if (to_ft) ft_message(m);
   if (to_safety) safety_message(m);
+  if (position_requested_) {  // once per GET P frame, however many pucks answered it
+    position_requested_ = false;
+    last_position_request_t_ = t_;
+    check_velocity();
+  }
 }
 
 void VirtualWam::handle_packed_torques(const CanFrame& f) {
@@ -278,6 +559,16 @@ void VirtualWam::handle_packed_torques(const CanFrame& f) {
   }
   ++counters_.torque_frames;
   last_torque_t_ = t_;
+  if (activatable()) host_waiting_ = true;  // the host's cycle runs with the pucks IDLE: it waits for Activate
+  if (safety_mode_ == can::SafetyMode::kActive) {
+    // The safety module hears the frame too: a slot beyond TL2 faults before any puck applies it.
+    std::int32_t worst = 0;
+    for (std::size_t i = 0; i < 4; ++i)
+      if (pucks_[i].mode == MotorMode::kTorque)
+        worst = std::max(worst, std::abs(static_cast<std::int32_t>(r.value[static_cast<std::size_t>(pucks_[i].pidx - 1)])));
+    warn_torque_ = limits_.tl1 > 0 && worst > limits_.tl1 ? SafetyFault::kTorque : SafetyFault::kNone;
+    if (worst > limits_.tl2) safety_fault(SafetyFault::kTorque);
+  }
   bool ignored = false;
   for (std::size_t i = 0; i < 4; ++i) {
     const Puck& p = pucks_[i];
@@ -323,6 +614,11 @@ void VirtualWam::set_motor_mode(int puck, std::int32_t v) {
     p.mode = MotorMode::kIdle;
     held_units_[i] = 0;
   } else if (v == static_cast<std::int32_t>(MotorMode::kTorque)) {
+    if (cfg_.safety_module_present && safety_mode_ != can::SafetyMode::kActive) {
+      ++counters_.torque_refused;  // only the safety module's Activate (the pendant) enables torque
+      ++counters_.rejected_value;
+      return;
+    }
     if (!any_torque()) last_torque_t_ = t_;  // the watchdog starts counting now
     p.mode = MotorMode::kTorque;
     held_units_[i] = 0;
@@ -379,9 +675,17 @@ void VirtualWam::motor_message(int puck, const Message& m) {
     case Property::kPidx: get_or_set_positive(p.pidx, 1, kPucks); return;
     case Property::kP:
       if (m.is_set) {
-        ++counters_.unknown_property;  // setting the position (an offset) is not modelled
+        p.p_offset = static_cast<std::int64_t>(m.value) - true_counts(puck);  // the host defines the position (zeroing)
       } else {
+        position_requested_ = true;  // the heartbeat, and the safety module's velocity check
         send_position(puck);
+      }
+      return;
+    case Property::kMech:
+      if (m.is_set) {
+        ++counters_.rejected_value;
+      } else {
+        reply(node, m.property_id, ((true_counts(puck) % p.cts) + p.cts) % p.cts);
       }
       return;
     case Property::kT:
@@ -396,8 +700,25 @@ void VirtualWam::motor_message(int puck, const Message& m) {
         last_torque_t_ = t_;  // a torque command feeds the watchdog too
       }
       return;
-    default: ++counters_.unknown_property; return;  // in the table, not modelled
+    default:
+      if (!answer_static(puck, Role::kMotorPuck, cfg_.motor_vers, prop.value, m)) ++counters_.unknown_property;
+      return;
   }
+}
+
+bool VirtualWam::answer_static(int node_id, Role role, std::uint32_t vers, Property p, const Message& m) {
+  const PuckIdentity who{role, vers, node_id};
+  const std::optional<std::int32_t> v = static_property_value(who, p);
+  if (!v) return false;
+  const auto key = static_cast<std::uint32_t>(node_id) << 8 | m.property_id;
+  if (m.is_set) {
+    if (property_writable(role, p)) stored_[key] = m.value;
+    else ++counters_.rejected_value;
+    return true;
+  }
+  const auto it = stored_.find(key);
+  reply(node_id, m.property_id, it != stored_.end() ? it->second : *v);
+  return true;
 }
 
 void VirtualWam::ft_message(const Message& m) {
@@ -456,19 +777,85 @@ void VirtualWam::safety_message(const Message& m) {
   if (common_message(node, safety_stat_, static_cast<std::int32_t>(cfg_.safety_vers),
                      static_cast<std::int32_t>(Role::kSafetyModule), m))
     return;
-  if (safety_stat_ != kStatReady || m.property_id != kModeId) {
-    ++counters_.unknown_property;  // ZERO, PEN, SAFE, ... are not modelled
+  if (safety_stat_ != kStatReady) {  // put to sleep by a host (SET STAT = 0): VERS, ROLE, STAT only
+    ++counters_.unknown_property;
     return;
   }
-  if (!m.is_set) {
-    reply(node, kModeId, static_cast<std::int32_t>(safety_mode_));
+  const can::Result<Property> prop = can::property_from_id(m.property_id, Role::kSafetyModule, cfg_.safety_vers);
+  if (!prop.ok()) {
+    ++counters_.unknown_property;  // not in the firmware's table: no answer, as the real one
     return;
   }
-  const can::Result<can::SafetyMode> mode = can::decode_safety_mode(m.value);
-  if (mode.ok()) {
-    safety_mode_ = mode.value;
-  } else {
-    ++counters_.rejected_value;
+  auto rw = [&](std::int32_t& field) {
+    if (!m.is_set) reply(node, m.property_id, field);
+    else if (m.value >= 0) field = m.value;
+    else ++counters_.rejected_value;
+  };
+  auto read_only = [&](std::int32_t v) {
+    if (m.is_set) ++counters_.rejected_value;
+    else reply(node, m.property_id, v);
+  };
+  switch (prop.value) {
+    case Property::kMode:
+      if (!m.is_set) {
+        run_pendant(true);  // a host that waits for ACTIVE polls this: the operator may press now
+        reply(node, m.property_id, static_cast<std::int32_t>(safety_mode_));
+        return;
+      }
+      if (m.value == static_cast<std::int32_t>(can::SafetyMode::kEStop)) {
+        estop();  // a software E-stop: no button held, Shift-Idle brings it back
+      } else if (m.value == static_cast<std::int32_t>(can::SafetyMode::kIdle) &&
+                 safety_mode_ == can::SafetyMode::kActive) {
+        idle_pucks();
+        safety_mode_ = can::SafetyMode::kIdle;
+        ++counters_.safety_idles;
+      } else if (m.value != static_cast<std::int32_t>(safety_mode_)) {
+        ++counters_.rejected_value;  // never up: ESTOP → IDLE and IDLE → ACTIVE are the pendant's
+      }
+      return;
+    case Property::kZero:
+      if (!m.is_set) reply(node, m.property_id, zero_ ? 1 : 0);
+      else if (m.value == 0 || m.value == 1) zero_ = m.value == 1;
+      else ++counters_.rejected_value;
+      return;
+    case Property::kVl1: rw(limits_.vl1); return;
+    case Property::kVl2: rw(limits_.vl2); return;
+    case Property::kTl1: rw(limits_.tl1); return;
+    case Property::kTl2: rw(limits_.tl2); return;
+    case Property::kIfault: rw(ifault_); return;
+    case Property::kPen: read_only(pendant_state()); return;
+    case Property::kSafe: read_only(pendant_state() & 0x7FFF); return;
+    case Property::kDef: rw(def_id_); return;
+    case Property::kLoad:
+      if (!m.is_set) {
+        reply(node, m.property_id, 0);
+        return;
+      }
+      // LOAD = a property's id: its default back from "EEPROM" (libbarrett's resetProperty).
+      {
+        const can::Result<Property> which =
+            can::property_from_id(static_cast<std::uint8_t>(m.value & 0x7F), Role::kSafetyModule, cfg_.safety_vers);
+        if (m.value < 0 || m.value > 0x7F || !which.ok()) {
+          ++counters_.rejected_value;
+          return;
+        }
+        const SafetyLimits& d = cfg_.safety_defaults;
+        switch (which.value) {
+          case Property::kVl1: limits_.vl1 = d.vl1; break;
+          case Property::kVl2: limits_.vl2 = d.vl2; break;
+          case Property::kTl1: limits_.tl1 = d.tl1; break;
+          case Property::kTl2: limits_.tl2 = d.tl2; break;
+          default: break;  // nothing else of the table is state here
+        }
+      }
+      return;
+    case Property::kSave:
+      if (m.is_set) return;  // kept: nothing to write to
+      reply(node, m.property_id, 0);
+      return;
+    default:
+      if (!answer_static(node, Role::kSafetyModule, cfg_.safety_vers, prop.value, m)) ++counters_.unknown_property;
+      return;
   }
 }
 
@@ -493,9 +880,7 @@ void VirtualWam::reply(int node_id, std::uint8_t property_id, std::int32_t value
 
 void VirtualWam::send_position(int puck) {
   // Spec §3: counts = CTS/2π · motor angle, motor angle = j2mp · q (the plant's true q).
-  const can::PuckPositions pos = conv_.joint_to_counts(plant_.q());
-  send(can::encode_position_reply(static_cast<std::uint8_t>(puck), pos.counts[static_cast<std::size_t>(puck - 1)])
-           .value);
+  send(can::encode_position_reply(static_cast<std::uint8_t>(puck), reported_counts(puck)).value);
 }
 
 Vec6d VirtualWam::ft_sample() {

@@ -37,7 +37,7 @@ grep -q "no bus master spoke on $iface" "$work/nomaster.out" || { bad "no messag
 
 # 2. The paper's contact task (the path alone, from rest on the plane), lockstep, 1 s at 1 kHz:
 # 1001 ticks.
-"$sim" --can "$iface" --time lockstep --wait 120 --out "$work/sim" >"$work/sim.out" 2>&1 &
+"$sim" --can "$iface" --time lockstep --wait 120 --masters 1 --out "$work/sim" >"$work/sim.out" 2>&1 &
 sim_pid=$!
 # wam-ctrl starts once wam-sim has bound its socket and said so (ASan under TCG is slow to start).
 i=0

@@ -29,7 +29,7 @@ rc=$?
 
 # The path over the line.
 sock="$w/wam.sock"
-"$sim" --slcan "listen:$sock" --time lockstep --wait 120 --out "$w/sim" >"$w/sim.out" 2>&1 &
+"$sim" --slcan "listen:$sock" --time lockstep --wait 120 --masters 1 --out "$w/sim" >"$w/sim.out" 2>&1 &
 pid=$!
 i=0
 while [ ! -S "$sock" ] && [ $i -lt 600 ]; do sleep 0.1; i=$((i + 1)); done

@@ -20,6 +20,8 @@ namespace {
 using app::BusMasterConfig;
 using app::StartupStep;
 using app::WamBusMaster;
+using app::MasterStop;
+using app::master_stop_name;
 
 struct Rig {
   ContactTaskPlanner planner;
@@ -106,15 +108,16 @@ TEST(BusMaster, ForceSensingOffAsksNoFtFrames) {
     ASSERT_TRUE(out.ran);
     EXPECT_TRUE(out.wrench_measured.isZero());
   }
-  // GET P and the torque frame out, the four positions in: no GET FT, no F/T frame.
-  EXPECT_EQ(r.master->counters().frames_sent - sent0, 2 * 10);
-  EXPECT_EQ(r.master->counters().frames_received - recv0, 4 * 10);
+  // GET P and the torque frame out, the four positions in: no GET FT, no F/T frame; and in the
+  // first tick (every safety_poll_ticks = 10th) the safety module's GET MODE and its reply.
+  EXPECT_EQ(r.master->counters().frames_sent - sent0, 2 * 10 + 1);
+  EXPECT_EQ(r.master->counters().frames_received - recv0, 4 * 10 + 1);
   EXPECT_EQ(r.master->counters().missing_ft, 0);
   r.master->set_force_sensing(true);
   const auto out = r.tick(0.01);
   EXPECT_TRUE(out.ran);
   EXPECT_FALSE(out.wrench_measured.isZero());
-  EXPECT_EQ(r.master->counters().frames_sent - sent0, 2 * 10 + 3);
+  EXPECT_EQ(r.master->counters().frames_sent - sent0, 2 * 10 + 1 + 3 + 1);  // the 11th tick polls too
 }
 
 TEST(BusMaster, ClosesTheContactTaskThroughTheBus) {
@@ -126,7 +129,7 @@ TEST(BusMaster, ClosesTheContactTaskThroughTheBus) {
   for (int k = 0; k < ticks; ++k) {
     const double t = k * 0.001;
     const auto out = r.tick(t);
-    ASSERT_TRUE(out.ran) << "tick " << k;
+    ASSERT_TRUE(out.ran) << "tick " << k << " fault " << safety_fault_name(r.wam->safety_fault()) << " stop " << app::master_stop_name(r.master->stop_reason());
     ASSERT_FALSE(is_fault(out.core.status)) << status_name(out.core.status);
     const TaskSample s = r.planner.sample(t);
     // The plant's true state at this tick (the torque just sent is applied at the next poll).
@@ -145,14 +148,20 @@ TEST(BusMaster, ClosesTheContactTaskThroughTheBus) {
   EXPECT_LT(rms_q, 8e-3);
   EXPECT_LT(worst_q, 2e-2);
   EXPECT_LT(rms_f, 1.0);
-  // Spec §5: GET P, four 3-byte replies, GET FT, two 6-byte replies, one packed torque frame.
-  EXPECT_EQ(bc.frames, 9L * ticks);
-  EXPECT_EQ(bc.bits_worst_case, 835L * ticks);
+  // Spec §5: GET P, four 3-byte replies, GET FT, two 6-byte replies, one packed torque frame;
+  // every 10th tick (ticks 0, 10, ..., 1000) the safety module's GET MODE (65 worst-case bits)
+  // and its 6-byte reply (115).
+  const long polls = (ticks + 9) / 10;
+  EXPECT_EQ(r.master->counters().safety_polls, polls);
+  EXPECT_EQ(bc.frames, 9L * ticks + 2 * polls);
+  EXPECT_EQ(bc.bits_worst_case, 835L * ticks + (65 + 115) * polls);
   EXPECT_EQ(r.master->counters().complete_ticks, ticks);
   EXPECT_EQ(r.master->counters().held_ticks, 0);
   EXPECT_EQ(r.master->counters().unexpected_frames, 0);
-  EXPECT_EQ(r.wam->counters().torque_frames, ticks);
-  EXPECT_NEAR(r.wam->time(), ticks * 0.001, 1e-9);  // lockstep: one period per torque frame
+  // And activate()'s zero-torque frame before its poll (the pucks still IDLE: ignored).
+  EXPECT_EQ(r.wam->counters().torque_frames, ticks + 1);
+  EXPECT_EQ(r.wam->counters().torque_frames_ignored_idle, 1);
+  EXPECT_NEAR(r.wam->time(), (ticks + 1) * 0.001, 1e-9);  // lockstep: one period per torque frame
 }
 
 TEST(BusMaster, RidesThroughDroppedFramesAndCountsThem) {
@@ -651,7 +660,123 @@ TEST(BusMaster, CandumpLogOfATickParsesBack) {
     EXPECT_EQ(iface, "membus0");
     ++n;
   }
-  EXPECT_EQ(n, 18);  // two ticks of nine frames
+  EXPECT_EQ(n, 20);  // two ticks of nine frames, and the first tick's safety poll (GET MODE, its reply)
+}
+
+// ---- the safety module (issue 16) ------------------------------------------------------------
+
+TEST(BusMaster, StartupSetsTheSafetyLimitsAndReadsThemBack) {
+  Rig r;
+  const app::StartupReport rep = r.master->startup();
+  ASSERT_TRUE(rep.ok()) << app::startup_step_name(rep.failed_step);
+  EXPECT_TRUE(rep.safety);
+  EXPECT_EQ(rep.safety_vers, 200);
+  EXPECT_EQ(rep.safety_mode, 1);  // IDLE
+  EXPECT_EQ(rep.vl2, static_cast<std::int32_t>(2.5 * 4096));
+  EXPECT_EQ(rep.vl1, static_cast<std::int32_t>(0.9 * 2.5 * 4096));
+  EXPECT_EQ(r.wam->safety_limits().vl2, rep.vl2);
+  EXPECT_EQ(r.wam->safety_limits().tl2, rep.tl2);
+  EXPECT_EQ(r.wam->safety_limits().tl1, rep.tl1);
+  // TL2: the largest puck torque a torque within the joint limits makes, and no more than the range.
+  EXPECT_GT(rep.tl2, 1000);
+  EXPECT_LE(rep.tl2, can::kTorqueMax);
+  EXPECT_FALSE(rep.zeroed_here);  // the virtual WAM's default: zeroed before
+}
+
+TEST(BusMaster, AnUnzeroedArmIsRefusedUnlessTheOperatorSaysWhereItIs) {
+  VirtualWamConfig vc;
+  vc.zeroed = false;
+  {
+    Rig r(vc);
+    const app::StartupReport rep = r.master->startup();
+    EXPECT_EQ(rep.failed_step, StartupStep::kZero);
+    EXPECT_EQ(r.master->state(), WamBusMaster<double>::State::kStopped);
+    EXPECT_FALSE(r.wam->zeroed());
+  }
+  // Zeroed at the pose the arm is at (the rig's plant starts at the task's first pose).
+  Rig probe;
+  const Vec4d q0 = probe.planner.initial_q();
+  BusMasterConfig mc;
+  mc.zero_at_pose = true;
+  for (int j = 0; j < 4; ++j) mc.zero_pose_rad[static_cast<std::size_t>(j)] = q0(j);
+  Rig r(vc, mc);
+  const app::StartupReport rep = r.master->startup();
+  ASSERT_TRUE(rep.ok()) << app::startup_step_name(rep.failed_step);
+  EXPECT_TRUE(rep.zeroed_here);
+  EXPECT_TRUE(r.wam->zeroed());
+  Vec4d q;
+  ASSERT_TRUE(r.master->read_positions(q));
+  EXPECT_LT((q - q0).cwiseAbs().maxCoeff(), 2e-4);  // one count of each motor is < 4e-5 rad
+  ASSERT_TRUE(r.master->activate().ok());
+  EXPECT_TRUE(r.tick(0.0).ran);
+}
+
+TEST(BusMaster, WaitsForShiftActivateWithTheCycleRunning) {
+  VirtualWamConfig vc;
+  vc.pendant.auto_activate = false;
+  Rig r(vc);
+  ASSERT_TRUE(r.master->startup().ok());
+  EXPECT_EQ(r.master->activate().failed_step, StartupStep::kNotActive);  // nobody at the pendant
+  EXPECT_EQ(r.master->state(), WamBusMaster<double>::State::kArming);
+  for (int k = 0; k < 25; ++k) {
+    const auto out = r.tick(0.0);
+    EXPECT_TRUE(out.ran);  // the law runs, its torque frames go out, the IDLE pucks ignore them
+    EXPECT_FALSE(out.activated);
+  }
+  EXPECT_EQ(r.master->counters().arming_ticks, 25);
+  EXPECT_TRUE(r.wam->braked());
+  const long ignored = r.wam->counters().torque_frames_ignored_idle;
+  EXPECT_GE(ignored, 25);
+  r.wam->press(PendantButton::kShiftActivate);
+  // The pucks take the very next torque frame; the master sees ACTIVE at its next poll.
+  int k = 0;
+  bool activated = false;
+  for (; k < 10 && !activated; ++k) activated = r.tick(0.0).activated;
+  EXPECT_TRUE(activated);
+  EXPECT_EQ(r.master->state(), WamBusMaster<double>::State::kRunning);
+  EXPECT_EQ(r.wam->counters().torque_frames_ignored_idle, ignored);  // none ignored since the press
+}
+
+TEST(BusMaster, ShiftIdleOrTheEStopStopsTheTaskAtOnce) {
+  for (const PendantButton b : {PendantButton::kShiftIdle, PendantButton::kEStop}) {
+    Rig r;
+    ASSERT_TRUE(r.start().ok());
+    for (int k = 0; k < 20; ++k) ASSERT_TRUE(r.tick(k * 0.001).ran);
+    r.wam->press(b);
+    int k = 20;
+    for (; k < 60 && r.master->state() == WamBusMaster<double>::State::kRunning; ++k) r.tick(k * 0.001);
+    EXPECT_EQ(r.master->state(), WamBusMaster<double>::State::kStopped) << pendant_button_name(b);
+    // Within one safety poll (10 ticks), or (E-stop: the pucks lose power) the missed-reply stop.
+    EXPECT_LE(k, 31) << pendant_button_name(b);
+    EXPECT_EQ(r.master->stop_reason(), b == PendantButton::kShiftIdle ? MasterStop::kShiftIdle : MasterStop::kEStop)
+        << master_stop_name(r.master->stop_reason());
+    EXPECT_EQ(r.master->counters().safety_stops, 1);
+    EXPECT_TRUE(r.wam->braked());
+    // Only a new start runs it again (after the E-stop: released, Shift-Idle, a new start-up).
+    EXPECT_FALSE(r.master->arm().ok());
+  }
+}
+
+TEST(BusMaster, NoSafetyModuleIsRefusedUnlessABenchSaysSo) {
+  VirtualWamConfig vc;
+  vc.safety_module_present = false;
+  {
+    Rig r(vc);
+    const app::StartupReport rep = r.master->startup();
+    EXPECT_EQ(rep.failed_step, StartupStep::kSafetyModule);
+    EXPECT_EQ(rep.node, can::node::kSafety);
+  }
+  BusMasterConfig mc;
+  mc.require_safety_module = false;
+  Rig r(vc, mc);
+  const app::StartupReport rep = r.master->startup();
+  ASSERT_TRUE(rep.ok());
+  EXPECT_FALSE(rep.safety);
+  ASSERT_TRUE(r.master->activate().ok());  // the master's own MODE = TORQUE
+  EXPECT_EQ(r.master->state(), WamBusMaster<double>::State::kRunning);
+  EXPECT_EQ(r.master->counters().safety_polls, 0);
+  EXPECT_TRUE(r.tick(0.0).ran);
+  EXPECT_EQ(r.master->counters().safety_polls, 0);  // nobody to ask
 }
 
 }  // namespace

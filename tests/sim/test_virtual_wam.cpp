@@ -99,7 +99,11 @@ struct Rig {
   void wake_all() {
     for (std::uint8_t n : {1, 2, 3, 4, 8, 10}) EXPECT_TRUE(exchange(set(n, kStat, 2)).empty());
   }
-  void torque_mode() { EXPECT_TRUE(exchange(set(group::kAllWamPucks, kMode, 2, true)).empty()); }
+  // TORQUE the way a WAM enters it: the operator's Shift-Activate on the pendant (issue 16).
+  void torque_mode() {
+    wam.press(PendantButton::kShiftActivate);
+    for (int p = 1; p <= 4; ++p) EXPECT_EQ(wam.motor_mode(p), can::MotorMode::kTorque) << "puck " << p;
+  }
   // The one property reply to a GET, raw-decoded (value), with the expected sender.
   std::int32_t get_value(std::uint8_t to, std::uint8_t prop) {
     const auto replies = exchange(get(to, prop));
@@ -123,7 +127,8 @@ TEST(VirtualWamEnumeration, ExactlyTheWamNodesAnswerInMonitorModeThenWake) {
       ASSERT_TRUE(r.ok());
       EXPECT_EQ(r.value.sender, id);
       EXPECT_EQ(r.value.property_id, kStat);
-      EXPECT_EQ(r.value.value, 0);  // STAT 0: reset/monitor
+      // STAT 0 (reset/monitor), but the safety module is awake from power-up (issue 16).
+      EXPECT_EQ(r.value.value, id == 10 ? 2 : 0);
       EXPECT_EQ(f.id, 0x400u | (unsigned(id) << 5) | 6u);
       senders.insert(r.value.sender);
     }
@@ -136,8 +141,8 @@ TEST(VirtualWamEnumeration, ExactlyTheWamNodesAnswerInMonitorModeThenWake) {
   const long unknown0 = rig.wam.counters().unknown_property;
   EXPECT_TRUE(rig.exchange(get(1, kCts)).empty());
   EXPECT_TRUE(rig.exchange(get(8, kFt)).empty());
-  EXPECT_TRUE(rig.exchange(get(10, kMode)).empty());
-  EXPECT_EQ(rig.wam.counters().unknown_property, unknown0 + 3);
+  EXPECT_EQ(rig.wam.counters().unknown_property, unknown0 + 2);
+  EXPECT_EQ(rig.get_value(10, kMode), 1);  // the awake safety module: IDLE
 
   rig.wake_all();
   for (int n : {1, 2, 3, 4, 8, 10}) EXPECT_EQ(rig.wam.stat(n), 2);
@@ -203,11 +208,17 @@ TEST(VirtualWamProperties, GetAndSetRoundTrips) {
   EXPECT_EQ(rig.get_value(10, kVers), 200);
   EXPECT_EQ(rig.get_value(8, kVers), 1);
 
-  // MODE: IDLE ↔ TORQUE; other modes are refused and counted, the mode stays.
+  // MODE: a host's TORQUE is refused while the safety module is not ACTIVE (issue 16); the
+  // pendant's Shift-Activate puts the pucks in TORQUE; other modes are refused and counted.
+  long rejected0 = rig.wam.counters().rejected_value;
   EXPECT_TRUE(rig.exchange(set(3, kMode, 2)).empty());
+  EXPECT_EQ(rig.get_value(3, kMode), 0);
+  EXPECT_EQ(rig.wam.counters().torque_refused, 1);
+  EXPECT_EQ(rig.wam.counters().rejected_value, rejected0 + 1);
+  rig.torque_mode();
   EXPECT_EQ(rig.get_value(3, kMode), 2);
-  EXPECT_EQ(rig.wam.motor_mode(3), can::MotorMode::kTorque);
-  const long rejected0 = rig.wam.counters().rejected_value;
+  EXPECT_EQ(rig.wam.safety_mode(), can::SafetyMode::kActive);
+  rejected0 = rig.wam.counters().rejected_value;
   EXPECT_TRUE(rig.exchange(set(3, kMode, 3)).empty());
   EXPECT_EQ(rig.get_value(3, kMode), 2);
   EXPECT_TRUE(rig.exchange(set(3, kMode, 0)).empty());
@@ -223,13 +234,17 @@ TEST(VirtualWamProperties, GetAndSetRoundTrips) {
   EXPECT_EQ(rig.get_value(1, kVers), 200);
   EXPECT_EQ(rig.wam.counters().rejected_value, rejected0 + 3);
 
-  // Safety module MODE (0 E-STOP, 1 IDLE, 2 ACTIVE).
-  EXPECT_EQ(rig.get_value(10, kMode), 1);
-  EXPECT_TRUE(rig.exchange(set(10, kMode, 2)).empty());
+  // Safety module MODE (0 E-STOP, 1 IDLE, 2 ACTIVE): a host may take it down, never up.
   EXPECT_EQ(rig.get_value(10, kMode), 2);
-  EXPECT_EQ(rig.wam.safety_mode(), can::SafetyMode::kActive);
   EXPECT_TRUE(rig.exchange(set(10, kMode, 7)).empty());
   EXPECT_EQ(rig.get_value(10, kMode), 2);
+  EXPECT_TRUE(rig.exchange(set(10, kMode, 1)).empty());  // ACTIVE → IDLE: the pucks IDLE
+  EXPECT_EQ(rig.get_value(10, kMode), 1);
+  EXPECT_EQ(rig.wam.motor_mode(3), can::MotorMode::kIdle);
+  const long rejected1 = rig.wam.counters().rejected_value;
+  EXPECT_TRUE(rig.exchange(set(10, kMode, 2)).empty());  // IDLE → ACTIVE: the pendant's, refused
+  EXPECT_EQ(rig.get_value(10, kMode), 1);
+  EXPECT_EQ(rig.wam.counters().rejected_value, rejected1 + 1);
 }
 
 TEST(VirtualWamProperties, GroupGetAnsweredByEachPuckAndUnknownPropertiesIgnored) {
@@ -249,9 +264,11 @@ TEST(VirtualWamProperties, GroupGetAnsweredByEachPuckAndUnknownPropertiesIgnored
 
   const long unknown0 = rig.wam.counters().unknown_property;
   EXPECT_TRUE(rig.exchange(get(1, 127)).empty());    // in no table
-  EXPECT_TRUE(rig.exchange(get(1, kTemp)).empty());  // in the table, not modelled
-  EXPECT_TRUE(rig.exchange(get(10, 42)).empty());    // safety ZERO: not modelled
+  EXPECT_TRUE(rig.exchange(get(1, 49)).empty());     // reserved (P is 32-bit): not a property
+  EXPECT_TRUE(rig.exchange(get(10, 120)).empty());   // not in the safety module's table
   EXPECT_EQ(rig.wam.counters().unknown_property, unknown0 + 3);
+  EXPECT_EQ(rig.get_value(1, kTemp) > 0, true);      // every property of the table is answered
+  EXPECT_EQ(rig.get_value(10, 42), 1);               // the safety module's ZERO (zeroed)
   EXPECT_TRUE(rig.exchange(get(group::kAllWamPucks, 127, true)).empty());
   EXPECT_EQ(rig.wam.counters().unknown_property, unknown0 + 3 + 4);  // once per puck
 }
@@ -654,6 +671,226 @@ TEST(VirtualWamConfigTest, Validation) {
   Plant plant(free_params());
   QueueTransport t;
   EXPECT_THROW(VirtualWam(plant, t, c), std::invalid_argument);
+}
+
+// ---- the safety module and the pendant (issue 16) --------------------------------------------
+
+// Safety-module ids, VERS ≥ 61 (spec §4; libbarrett's property list), written out by hand.
+constexpr std::uint8_t kLoad = 31, kDef = 32, kZero = 42, kPen = 43, kVl1 = 45, kVl2 = 46, kTl2 = 48, kIfault = 55,
+                       kMech = 66;
+// PEN with no button held, the idle light on, '0' shown, every parameter safe.
+constexpr std::int32_t kPenIdleSafe = (3 << 26) | (1 << 24) | (0x3f << 16) | 1 | (1 << 3) | (1 << 6) | (1 << 9) | (1 << 12);
+
+VirtualWamConfig manual_pendant() {
+  VirtualWamConfig c = quiet_config();
+  c.pendant.auto_activate = false;
+  return c;
+}
+
+TEST(VirtualWamSafety, AwakeFromPowerUpWithLimitsThatLoadRestores) {
+  Rig rig;
+  EXPECT_EQ(rig.wam.stat(10), 2);
+  EXPECT_EQ(rig.get_value(10, kStat), 2);
+  EXPECT_EQ(rig.get_value(10, kMode), 1);  // IDLE
+  EXPECT_EQ(rig.get_value(10, kZero), 1);  // zeroed (the default: an earlier program did it)
+  EXPECT_EQ(rig.get_value(10, kVl2), 8192);
+  EXPECT_EQ(rig.get_value(10, kPen), kPenIdleSafe);
+  EXPECT_TRUE(rig.exchange(set(10, kVl2, 1000)).empty());
+  EXPECT_EQ(rig.get_value(10, kVl2), 1000);
+  // libbarrett's Puck::resetProperty: SET DEF = id, SET LOAD = id (then its blocking GET STAT).
+  EXPECT_TRUE(rig.exchange(set(10, kDef, kVl2)).empty());
+  EXPECT_TRUE(rig.exchange(set(10, kLoad, kVl2)).empty());
+  EXPECT_EQ(rig.get_value(10, kStat), 2);
+  EXPECT_EQ(rig.get_value(10, kVl2), 8192);
+  EXPECT_EQ(rig.get_value(10, kVl1), 7372);
+  // An id in no table of the safety module: no answer, counted.
+  const long unknown0 = rig.wam.counters().unknown_property;
+  EXPECT_TRUE(rig.exchange(get(10, 120)).empty());
+  EXPECT_EQ(rig.wam.counters().unknown_property, unknown0 + 1);
+}
+
+TEST(VirtualWamSafety, ThePendantActivatesIdlesAndEStops) {
+  Rig rig(free_params(), manual_pendant());
+  rig.wake_all();
+  rig.wam.press(PendantButton::kShiftActivate);
+  EXPECT_EQ(rig.wam.safety_mode(), can::SafetyMode::kActive);
+  for (int p = 1; p <= 4; ++p) EXPECT_EQ(rig.get_value(static_cast<std::uint8_t>(p), kMode), 2);
+  EXPECT_EQ(rig.get_value(10, kPen) >> 16 & 0xff, 0x77);  // 'A'
+  EXPECT_EQ(rig.get_value(10, kPen) >> 25 & 1, 1);        // the Activate light
+  rig.wam.press(PendantButton::kShiftIdle);
+  EXPECT_EQ(rig.get_value(10, kMode), 1);
+  for (int p = 1; p <= 4; ++p) EXPECT_EQ(rig.wam.motor_mode(p), can::MotorMode::kIdle);
+  rig.wam.press(PendantButton::kShiftActivate);
+  ASSERT_EQ(rig.wam.safety_mode(), can::SafetyMode::kActive);
+  // The E-stop: ESTOP, the pucks lose power (monitor mode, no positions), the arm unzeroed.
+  rig.wam.press(PendantButton::kEStop);
+  EXPECT_EQ(rig.get_value(10, kMode), 0);
+  EXPECT_EQ((rig.get_value(10, kPen) >> 26) & 3, 0);  // the E-stop button held
+  for (int p = 1; p <= 4; ++p) EXPECT_EQ(rig.wam.stat(p), 0);
+  EXPECT_TRUE(rig.exchange(can::encode_get_position().value).empty());
+  EXPECT_EQ(rig.get_value(10, kZero), 0);
+  EXPECT_TRUE(rig.wam.braked());
+  // Nothing brings it back while the button is held; released, Shift-Idle does; then a new start.
+  rig.wam.press(PendantButton::kShiftIdle);
+  EXPECT_EQ(rig.wam.safety_mode(), can::SafetyMode::kEStop);
+  rig.wam.press(PendantButton::kEStopRelease);
+  rig.wam.press(PendantButton::kShiftActivate);
+  EXPECT_EQ(rig.wam.safety_mode(), can::SafetyMode::kEStop);
+  rig.wam.press(PendantButton::kShiftIdle);
+  EXPECT_EQ(rig.wam.safety_mode(), can::SafetyMode::kIdle);
+  rig.wam.press(PendantButton::kShiftActivate);  // the pucks are asleep: nothing to activate
+  EXPECT_EQ(rig.wam.safety_mode(), can::SafetyMode::kIdle);
+  rig.wake_all();
+  rig.wam.press(PendantButton::kShiftActivate);
+  EXPECT_EQ(rig.wam.safety_mode(), can::SafetyMode::kActive);
+  EXPECT_EQ(rig.wam.counters().estops, 1);
+  EXPECT_EQ(rig.wam.counters().activations, 3);
+  // A host's software E-stop (SET MODE = 0) is one too, without a button held.
+  EXPECT_TRUE(rig.exchange(set(10, kMode, 0)).empty());
+  EXPECT_EQ(rig.wam.safety_mode(), can::SafetyMode::kEStop);
+  rig.wam.press(PendantButton::kShiftIdle);
+  EXPECT_EQ(rig.wam.safety_mode(), can::SafetyMode::kIdle);
+}
+
+TEST(VirtualWamSafety, AutoActivateWaitsForAHostWhoseCycleRuns) {
+  Rig rig;  // the default pendant: auto-activate
+  rig.wake_all();
+  EXPECT_EQ(rig.get_value(10, kMode), 1);  // a MODE read alone (a start-up's) activates nothing
+  EXPECT_TRUE(rig.exchange(torques({0, 0, 0, 0})).empty());  // the cycle runs, the pucks IDLE
+  EXPECT_EQ(rig.wam.counters().torque_frames_ignored_idle, 1);
+  EXPECT_EQ(rig.get_value(10, kMode), 2);  // the operator pressed as the host polled
+  EXPECT_EQ(rig.wam.motor_mode(1), can::MotorMode::kTorque);
+}
+
+TEST(VirtualWamSafety, HeartbeatFaultWhenPositionsStopBeingRequested) {
+  Rig rig(free_params(), manual_pendant());
+  rig.wake_all();
+  rig.torque_mode();
+  // Positions requested every period: no fault.
+  for (int k = 0; k < 300; ++k) {
+    EXPECT_EQ(rig.exchange(can::encode_get_position().value).size(), 4u);
+    rig.exchange(torques({0, 0, 0, 0}));
+  }
+  EXPECT_EQ(rig.wam.safety_fault(), SafetyFault::kNone);
+  // Torque frames alone: the host's position cycle stopped.
+  for (int k = 0; k < 300 && rig.wam.safety_fault() == SafetyFault::kNone; ++k) rig.exchange(torques({0, 0, 0, 0}));
+  EXPECT_EQ(rig.wam.safety_fault(), SafetyFault::kHeartbeat);
+  EXPECT_NEAR(rig.wam.time(), 0.300 + 0.250, 1.5e-3);
+  EXPECT_EQ(rig.get_value(10, kMode), 0);
+  const std::int32_t pen = rig.get_value(10, kPen);
+  EXPECT_EQ(pen >> 16 & 0xff, 0x76);  // 'H'
+  EXPECT_EQ(pen >> 9 & 7, 4);         // HEARTBEAT: fault
+  EXPECT_TRUE(rig.wam.braked());
+  rig.wam.press(PendantButton::kShiftIdle);  // clears it
+  EXPECT_EQ(rig.wam.safety_fault(), SafetyFault::kNone);
+  EXPECT_EQ(rig.get_value(10, kPen), kPenIdleSafe);
+}
+
+TEST(VirtualWamSafety, ATorqueBeyondTl2FaultsBeforeAnyPuckAppliesIt) {
+  Rig rig(free_params(), manual_pendant());
+  rig.wake_all();
+  EXPECT_TRUE(rig.exchange(set(10, kTl2, 300)).empty());
+  rig.torque_mode();
+  rig.exchange(torques({100, -300, 0, 0}));
+  EXPECT_EQ(rig.wam.safety_fault(), SafetyFault::kNone);
+  EXPECT_EQ(rig.wam.held_units(), (std::array<std::int16_t, 4>{100, -300, 0, 0}));
+  rig.exchange(torques({100, -301, 0, 0}));
+  EXPECT_EQ(rig.wam.safety_fault(), SafetyFault::kTorque);
+  EXPECT_EQ(rig.wam.held_units(), (std::array<std::int16_t, 4>{}));
+  EXPECT_EQ(rig.get_value(10, kPen) >> 3 & 7, 4);  // TORQUE: fault
+}
+
+TEST(VirtualWamSafety, AVelocityBeyondVl2FaultsUnlessIfaultSkipsIt) {
+  // Zero torque under gravity: the arm falls and the elbow speeds up past 0.05 m/s.
+  Rig rig(free_params(Vec3d(0, 0, -9.805)), manual_pendant());
+  rig.wake_all();
+  EXPECT_TRUE(rig.exchange(set(10, kVl2, 205)).empty());  // 0.05 m/s × 4096
+  EXPECT_TRUE(rig.exchange(set(10, kIfault, 1000)).empty());
+  rig.torque_mode();
+  for (int k = 0; k < 100; ++k) {
+    rig.exchange(can::encode_get_position().value);
+    rig.exchange(torques({0, 0, 0, 0}));
+  }
+  EXPECT_EQ(rig.wam.safety_fault(), SafetyFault::kNone);  // skipped: IFAULT 1000
+  EXPECT_EQ(rig.get_value(10, kIfault), 900);
+  EXPECT_TRUE(rig.exchange(set(10, kIfault, 0)).empty());
+  rig.exchange(can::encode_get_position().value);
+  EXPECT_EQ(rig.wam.safety_fault(), SafetyFault::kVelocity);
+  EXPECT_EQ(rig.get_value(10, kPen) & 7, 4);  // VELOCITY: fault
+  EXPECT_EQ(rig.get_value(10, kPen) >> 16 & 0xff, 0x38);  // 'L'
+}
+
+TEST(VirtualWamSafety, AnUnzeroedArmReadsMechUntilSetPDefinesItsPosition) {
+  VirtualWamConfig c = quiet_config();
+  c.zeroed = false;
+  Rig rig(free_params(), c);
+  rig.wake_all();
+  EXPECT_EQ(rig.get_value(10, kZero), 0);
+  const Vec4d motor = spec_j2mp() * kPose;
+  for (const CanFrame& f : rig.exchange(can::encode_get_position().value)) {
+    const auto r = can::decode_position_reply(f);
+    ASSERT_TRUE(r.ok());
+    const int i = r.value.sender - 1;
+    const long counts = std::lround(4096.0 / (2.0 * kPi) * motor(i));
+    const long mech = ((counts % 4096) + 4096) % 4096;  // within one motor revolution
+    EXPECT_EQ(r.value.motor_counts, mech) << "puck " << i + 1;
+    EXPECT_EQ(rig.get_value(static_cast<std::uint8_t>(i + 1), kMech), mech);
+  }
+  // SET P: the host defines the position (libbarrett's definePosition), then SET ZERO = 1.
+  for (std::uint8_t p = 1; p <= 4; ++p) EXPECT_TRUE(rig.exchange(set(p, kP, 1000 * p - 2500)).empty());
+  for (const CanFrame& f : rig.exchange(can::encode_get_position().value)) {
+    const auto r = can::decode_position_reply(f);
+    ASSERT_TRUE(r.ok());
+    EXPECT_EQ(r.value.motor_counts, 1000 * r.value.sender - 2500);
+  }
+  EXPECT_TRUE(rig.exchange(set(10, kZero, 1)).empty());
+  EXPECT_EQ(rig.get_value(10, kZero), 1);
+  EXPECT_TRUE(rig.wam.zeroed());
+  // A puck that restarts loses its position, and the arm its zero.
+  rig.wam.reset_puck(2);
+  EXPECT_EQ(rig.get_value(10, kZero), 0);
+}
+
+TEST(VirtualWamSafety, WithoutASafetyModuleAHostCommandsTorque) {
+  VirtualWamConfig c = quiet_config();
+  c.safety_module_present = false;
+  Rig rig(free_params(), c);
+  rig.wake_all();
+  EXPECT_TRUE(rig.exchange(set(group::kAllWamPucks, kMode, 2, true)).empty());
+  for (int p = 1; p <= 4; ++p) EXPECT_EQ(rig.wam.motor_mode(p), can::MotorMode::kTorque);
+  EXPECT_EQ(rig.wam.counters().torque_refused, 0);
+}
+
+TEST(VirtualWamSafety, PendantScripts) {
+  PendantScript s;
+  std::string e;
+  ASSERT_TRUE(parse_pendant_script("auto", &s, &e));
+  EXPECT_TRUE(s.auto_activate);
+  EXPECT_TRUE(s.actions.empty());
+  ASSERT_TRUE(parse_pendant_script("manual", &s, &e));
+  EXPECT_FALSE(s.auto_activate);
+  ASSERT_TRUE(parse_pendant_script("auto,estop@3.5,release@4,idle", &s, &e)) << e;
+  EXPECT_TRUE(s.auto_activate);
+  ASSERT_EQ(s.actions.size(), 3u);
+  EXPECT_EQ(s.actions[0].button, PendantButton::kEStop);
+  EXPECT_DOUBLE_EQ(s.actions[0].at_s, 3.5);
+  EXPECT_EQ(s.actions[2].button, PendantButton::kShiftIdle);
+  EXPECT_LT(s.actions[2].at_s, 0.0);
+  for (const char* bad : {"", "push", "estop@", "estop@-1", "estop@x", "idle@2,idle@1", "activate,,idle", "estop@nan"})
+    EXPECT_FALSE(parse_pendant_script(bad, &s, &e)) << bad;
+  // A script in simulated time: the E-stop at 0.02 s of a lockstep run.
+  VirtualWamConfig c = quiet_config();
+  ASSERT_TRUE(parse_pendant_script("activate,estop@0.02", &c.pendant, &e));
+  Rig rig(free_params(), c);
+  rig.wake_all();
+  rig.exchange(torques({0, 0, 0, 0}));
+  EXPECT_EQ(rig.get_value(10, kMode), 2);  // activate: as soon as a waiting host polls
+  for (int k = 0; k < 30; ++k) {
+    rig.exchange(can::encode_get_position().value);
+    rig.exchange(torques({0, 0, 0, 0}));
+  }
+  EXPECT_EQ(rig.wam.safety_mode(), can::SafetyMode::kEStop);
+  EXPECT_TRUE(rig.wam.estop_held());
 }
 
 }  // namespace

@@ -44,6 +44,18 @@ expect 2 "--fault on the master over vcan" -- "$sim" --can vcan0 --fault bus-off
 expect 0 "--membus --fault drop" -- "$sim" --membus --sequence path --fault drop=0.01,from=0.001,seed=2 --out "$work/fault" --no-log --quiet
 grep -q '"faults": {"plan": "drop 0.01 from 0.001 s, seed 2", "dropped": [1-9]' "$work/fault/summary.json" ||
   { echo "FAIL: summary.json lacks the faults: $(grep faults "$work/fault/summary.json")"; fail=1; }
+# The pendant and the operator (issue 16): refused with exit 2 and a message; an E-stop in the
+# middle of the --membus task stops it (exit 1, the safety stop in the summary).
+expect 2 "--pendant unknown button" -- "$sim" --membus --pendant push --out "$work/pendant"
+grep -q "unknown pendant action 'push'" "$work/err.txt" || { echo "FAIL: no message naming the action"; fail=1; }
+expect 2 "--pendant decreasing times" -- "$sim" --membus --pendant "idle@2,idle@1" --out "$work/pendant"
+expect 2 "--pendant without a bus" -- "$sim" --pendant auto --out "$work/pendant"
+expect 2 "--masters negative" -- "$sim" --can vcan0 --masters -1 --out "$work/pendant"
+expect 2 "--unzeroed without a bus" -- "$sim" --unzeroed --out "$work/pendant"
+expect 1 "--membus --pendant auto,estop@1.0" -- "$sim" --membus --sequence path --pendant auto,estop@1.0 --out "$work/estop" --no-log --quiet
+grep -q '"end": "the safety module left ACTIVE' "$work/estop/summary.json" ||
+  { echo "FAIL: the E-stop did not end the task as a safety stop: $(grep '"end"' "$work/estop/summary.json")"; fail=1; }
+expect 1 "--membus --pendant manual (nobody activates)" -- "$sim" --membus --sequence path --pendant manual --out "$work/manual" --no-log --quiet
 expect 1 "--membus --fault bus-off=master" -- "$sim" --membus --sequence path --fault bus-off=master,bus-off-at=0.1,bus-off-ms=2 --out "$work/busoff" --no-log --quiet
 grep -q '"end": "bus fault: the CAN controller went error-passive or bus-off"' "$work/busoff/summary.json" ||
   { echo "FAIL: the bus-off did not end the task as a bus fault"; fail=1; }

@@ -12,12 +12,16 @@
 //   1. plan the task (task_sequence.h) — a task that cannot be planned never starts the arm;
 //   2. start up the arm (wam_bus_master.h): enumerate, wake, properties; pucks IDLE;
 //   3. wait for the start command: the arm never enters TORQUE at power-up;
-//   4. read the encoders (where the arm was found), MODE = TORQUE, then one tick per period:
-//      the sequence's reference → the master's tick (GET P, GET FT while force is in use, the
-//      core, one packed-torque frame) → the sequence's touch-down and phase checks;
+//   4. read the encoders (where the arm was found), start the cycle with the pucks IDLE and wait
+//      for the operator's Shift-Activate on the pendant (issue 16: on a WAM only the safety
+//      module puts the pucks in TORQUE): the ticks already run, holding the found pose, so the
+//      arm is held from the instant it is activated; then one tick per period: the sequence's
+//      reference → the master's tick (GET P, GET FT while force is in use, the core, one
+//      packed-torque frame) → the sequence's touch-down and phase checks;
 //   5. the end: the task done and `idle_when_done`, an idle command, the master's deadline stop
 //      (missing replies) or bus-fault stop (the controller error-passive or bus-off: recovery
-//      is a new run), or missed deadlines of the pacing: zero torque, MODE = IDLE.
+//      is a new run), the safety module leaving ACTIVE (Shift-Idle, E-stop, a safety fault), or
+//      missed deadlines of the pacing: zero torque, MODE = IDLE.
 // Telemetry: a line at every phase change and once a second; the same on the bus (timing
 // report once a second, phase report at each phase change: timing_report.h).
 #pragma once
@@ -144,6 +148,7 @@ struct AppConfig {
   bool idle_when_done = true;         // false: hold at the end until an idle command
   std::uint32_t max_late_periods = 5; // a pacing overrun of this many periods stops the task
   std::uint32_t start_wait_ticks = 0; // give up waiting for the start command after this many (0: never)
+  std::uint32_t activate_wait_ticks = 0;  // give up waiting for Shift-Activate after this many ticks (0: never)
   bool bus_telemetry = true;          // the timing and phase reports on the bus
   bool profile = true;                // time each tick's parts (tick_profile.h) where the clock counts work
   // Lockstep pacing (a simulated WAM, the PIL image): the replies' waits are not windows on the
@@ -165,6 +170,8 @@ enum class AppEnd : std::uint8_t {
   kNoStart,         // no start command came (or an idle command did first)
   kActivateFailed,  // reading the pose or MODE = TORQUE failed
   kBusFault,        // the master stopped: the CAN controller went error-passive or bus-off
+  kSafetyStop,      // the safety module left ACTIVE: Shift-Idle, the E-stop or a safety fault
+  kNotActivated,    // nobody pressed Shift-Activate within activate_wait_ticks
 };
 
 constexpr const char* app_end_name(AppEnd e) noexcept {
@@ -180,6 +187,8 @@ constexpr const char* app_end_name(AppEnd e) noexcept {
     case AppEnd::kNoStart: return "no start command";
     case AppEnd::kActivateFailed: return "MODE = TORQUE or the first position read failed";
     case AppEnd::kBusFault: return "bus fault: the CAN controller went error-passive or bus-off";
+    case AppEnd::kSafetyStop: return "the safety module left ACTIVE (Shift-Idle, E-stop or a safety fault)";
+    case AppEnd::kNotActivated: return "not activated: nobody pressed Shift-Activate in time";
   }
   return "?";
 }
@@ -291,20 +300,50 @@ class ContactApp {
     // The board's watchdog starts here and its fault handlers learn this arm's stop frames:
     // from the first MODE = TORQUE on, only completed control ticks keep the board running.
     if (fail_safe_ != nullptr) fail_safe_->arm(master_.stop_frames());
-    const StartupReport act = master_.activate();
+    const StartupReport act = master_.arm();
     if (!act.ok()) {
       Line l;
-      l << "wam-app: MODE = TORQUE failed (puck " << int(act.node) << "): the pucks are IDLE";
+      l << "wam-app: the cycle did not start (" << startup_step_name(act.failed_step) << ", puck " << int(act.node)
+        << "): the pucks are IDLE";
       say(l);
       return end_ = AppEnd::kActivateFailed;
     }
-    say("wam-app: TORQUE: running the contact task");
-    report_phase(0);
     period_ = sc<S>(1.0 / cfg_.rate_hz);
     const long per_second = static_cast<long>(cfg_.rate_hz + 0.5);
+    ticks_.wait_next();  // the first tick on the schedule
+    if (wait_for_active(per_second)) run_task(per_second, observer);
+    return finish();
+  }
+
+  // The end (run()'s step 5): zero torque and MODE = IDLE, the last lines.
+  AppEnd finish() {
+    // 5. The end.
+    master_.shutdown();
+    {
+      Line l;
+      l << "wam-app: " << app_end_name(end_) << "; zero torque and MODE = IDLE sent; " << counters_.ticks << " ticks, "
+        << master_.counters().complete_ticks << " complete, " << master_.counters().held_ticks << " held, "
+        << counters_.missed_deadlines << " missed deadlines";
+      say(l);
+    }
+    if (end_ == AppEnd::kBusFault) {
+      const can::CanControllerStatus& b = master_.bus_fault_status();
+      Line l;
+      l << "wam-app: the CAN controller was " << can::can_error_state_name(b.state) << " (" << static_cast<long>(b.passive_events)
+        << " error-passive, " << static_cast<long>(b.bus_off_events) << " bus-off entries): only a new start runs the arm again";
+      say(l);
+    }
+    report_profile("force-law", profile_force_);
+    report_profile("all", profile_all_);
+    return end_;
+  }
+
+  // The task, from the operator's Activate on: one tick per period until its end (run()).
+  void run_task(long per_second, TickObserver<S>* observer) {
+    say("wam-app: TORQUE (the safety module ACTIVE): running the contact task");
+    report_phase(0);
     long k = 0, sec_ticks = 0, sec_missed = 0;
     std::uint32_t sec_worst = 0, sec_sum = 0;
-    ticks_.wait_next();  // the first tick on the schedule
     std::uint32_t periods = 1;
     for (;;) {
       const Command c = console_.poll();
@@ -342,7 +381,7 @@ class ContactApp {
       sec_sum += work;
       ++sec_ticks;
       if (master_.state() != WamBusMaster<S>::State::kRunning) {
-        end_ = master_.stop_reason() == MasterStop::kBusFault ? AppEnd::kBusFault : AppEnd::kDeadlineStop;
+        end_ = stopped_end();
         break;
       }
       // The phase changed (touch-down, the phase's end): say so; the task's last tick ends here.
@@ -371,25 +410,55 @@ class ContactApp {
         sec_worst = sec_sum = 0;
       }
     }
-    // 5. The end.
-    master_.shutdown();
-    {
-      Line l;
-      l << "wam-app: " << app_end_name(end_) << "; zero torque and MODE = IDLE sent; " << counters_.ticks << " ticks, "
-        << master_.counters().complete_ticks << " complete, " << master_.counters().held_ticks << " held, "
-        << counters_.missed_deadlines << " missed deadlines";
-      say(l);
+  }
+
+  // Step 4's wait (run()): the ticks run with the found pose held and the sequence not advancing,
+  // the pucks IDLE (they ignore the torque frames) until the operator's Shift-Activate; then the
+  // master is kRunning and the same torque is already going out. False (end_ set) when it ends
+  // first: an idle command, the E-stop, the master's deadline or bus-fault stop, or
+  // activate_wait_ticks without an Activate. A reminder once every ten seconds.
+  bool wait_for_active(long per_second) {
+    if (master_.state() == WamBusMaster<S>::State::kRunning) return true;  // a bench without a safety module
+    say("wam-app: waiting for ACTIVE: press Shift-Activate on the pendant (the pucks stay IDLE until then; 'idle' stops)");
+    for (std::uint32_t waited = 0;; ++waited) {
+      const Command c = console_.poll();
+      if (c == Command::kIdle) {
+        end_ = AppEnd::kIdleCommand;
+        return false;
+      }
+      if (c == Command::kStatus) say("wam-app: armed, waiting for Shift-Activate on the pendant");
+      if (c == Command::kUnknown) say("wam-app: unknown command (start, idle, status)");
+      Step st;
+      st.hold = true;
+      control_tick(st);
+      if (fail_safe_ != nullptr && st.out.ran) fail_safe_->feed();
+      const typename WamBusMaster<S>::State ms = master_.state();
+      if (ms == WamBusMaster<S>::State::kRunning) {
+        ticks_.wait_next();  // the task's first tick on the schedule
+        return true;
+      }
+      if (ms != WamBusMaster<S>::State::kArming) {
+        end_ = stopped_end();
+        return false;
+      }
+      if (cfg_.activate_wait_ticks != 0 && waited + 1 >= cfg_.activate_wait_ticks) {
+        end_ = AppEnd::kNotActivated;
+        return false;
+      }
+      if (per_second > 0 && waited > 0 && waited % static_cast<std::uint32_t>(10 * per_second) == 0)
+        say("wam-app: still waiting for Shift-Activate on the pendant");
+      ticks_.wait_next();
     }
-    if (end_ == AppEnd::kBusFault) {
-      const can::CanControllerStatus& b = master_.bus_fault_status();
-      Line l;
-      l << "wam-app: the CAN controller was " << can::can_error_state_name(b.state) << " (" << static_cast<long>(b.passive_events)
-        << " error-passive, " << static_cast<long>(b.bus_off_events) << " bus-off entries): only a new start runs the arm again";
-      say(l);
+  }
+
+  // The AppEnd of a master that stopped by itself.
+  AppEnd stopped_end() const {
+    switch (master_.stop_reason()) {
+      case MasterStop::kBusFault: return AppEnd::kBusFault;
+      case MasterStop::kShiftIdle:
+      case MasterStop::kEStop: return AppEnd::kSafetyStop;
+      default: return AppEnd::kDeadlineStop;
     }
-    report_profile("force-law", profile_force_);
-    report_profile("all", profile_all_);
-    return end_;
   }
 
   // The board's watchdog and fault-handler frames (ports.h); null (the default) on the host.
@@ -413,6 +482,7 @@ class ContactApp {
     S fz = S(0);
     bool phase_changed = false;
     std::uint32_t periods = 1;  // since the previous tick (the pacing's)
+    bool hold = false;          // waiting for ACTIVE: the sequence does not advance
   };
 
   // One control tick: the sequence's reference, the master's tick (requests, replies, the core,
@@ -429,7 +499,7 @@ class ContactApp {
     st.out = master_.tick(st.ref.qd, st.ref.dqd, st.ref.ddqd, st.ref.wrench, st.periods);
     t0 = prof ? clock_.cycles() : 0u;
     st.fz = st.out.ran && st.ref.sense_ft ? -seq_.plane_normal().dot(st.out.wrench_measured.template head<3>()) : S(0);
-    st.phase_changed = seq_.advance(1, period_, st.out.ran, st.fz, st.out.q);
+    st.phase_changed = st.hold ? false : seq_.advance(1, period_, st.out.ran, st.fz, st.out.q);
     if (prof) {
       st.out.profile[TickPart::kSequence] = (clock_.cycles() - t0) & prof_mask_;
       st.out.profile[TickPart::kReference] = ref_counts;

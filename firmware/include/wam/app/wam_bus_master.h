@@ -9,11 +9,28 @@
 //   3. read VERS, ROLE, CTS, IPNM, PIDX of each puck (the property ids by VERS), check ROLE
 //      is a motor puck and PIDX = its id, configure the unit conversion from CTS and IPNM, and
 //      check that every torque within the joint limits fits the pucks' 14-bit torque range;
-//   4. broadcast MODE = IDLE: the arm is ready (state kReady) and does not move.
+//   4. broadcast MODE = IDLE: the arm is ready (state kReady) and does not move;
+//   5. the safety module (node 10, issue 16), as a real WAM has it: awake from power-up (STAT 2,
+//      ROLE safety, VERS ≥ 61); its limits set and read back (VL2 = velocity_fault_m_s at the
+//      elbow and the tool, TL2 = the largest puck torque any torque within the joint limits
+//      makes, VL1/TL1 = 0.9 × those, libbarrett's warning levels); an ACTIVE one put IDLE (a
+//      start never inherits an active arm); ZERO checked: an arm not zeroed since power-up is
+//      refused, unless the operator has put it at zero_pose_rad (zero_at_pose): then the pucks'
+//      positions are defined from that pose (SET IFAULT, SET P, read back, SET ZERO = 1: what
+//      libbarrett's LowLevelWam does).
 // Every step names what failed (a missing puck, a wrong role, a firmware version without a
 // property table, no answer) in the returned StartupReport. Then, and only on the
-// application's explicit start (a command: a robot must not move at power-up), activate()
-// broadcasts MODE = TORQUE (standing in for the safety module's Activate) and reads it back.
+// application's explicit start (a command: a robot must not move at power-up), arm() starts
+// the cycle with the pucks still IDLE (state kArming): the ticks run (positions read, the law
+// computed, torque frames sent, which IDLE pucks ignore), and every safety_poll_ticks ticks the
+// safety module's MODE rides along. On a real WAM only the operator's Shift-Activate on the
+// pendant puts the pucks in TORQUE; the torques then take effect at once, the arm held from
+// the first instant, and the master, seeing ACTIVE, is kRunning. Once running, a MODE other
+// than ACTIVE (Shift-Idle, the E-stop, a safety fault: heartbeat, velocity, torque) stops the
+// task at once (zero torque, MODE = IDLE, stop reason kShiftIdle or kEStop); only a new start
+// runs again. activate() is arm() plus a few blocking polls for tools and tests. Without a
+// safety module (require_safety_module false: a bench set-up) activate() broadcasts MODE =
+// TORQUE itself and reads it back.
 // read_positions() reads the encoders once, without commanding anything (kReady or kRunning).
 //
 // One control tick:
@@ -41,7 +58,7 @@
 // or that became either since MODE = TORQUE, or a send refused with kBusOff, stops the task at
 // once: no torque computed, zero torque and MODE = IDLE sent (best effort: a bus-off
 // controller sends nothing, the pucks' own torque watchdog idles them), state kStopped, stop
-// reason kBusFault. Recovery is a new start: startup() again, then activate().
+// reason kBusFault. Recovery is a new start: startup() again, then arm() or activate().
 #pragma once
 
 #include <array>
@@ -73,9 +90,25 @@ struct BusMasterConfig {
   // ten times what the task's fastest move (SequenceConfig::move_speed_rad_s, 0.8 rad/s) and a
   // WAM's tip speeds come to.
   double max_joint_speed_rad_s = 10.0;
+  // The safety module (issue 16; header). A WAM has one; without it (require_safety_module
+  // false and node 10 absent: a bench set-up) the master commands TORQUE itself.
+  bool require_safety_module = true;
+  // VL2, the fault speed of the elbow and the tool point; VL1 = 0.9 × (libbarrett's warning
+  // level). libbarrett's examples use 1.5 m/s; the paper's task swings the elbow at up to
+  // 1.75 m/s (its tool 0.89 m/s), so the default leaves it 40 % of room.
+  double velocity_fault_m_s = 2.5;
+  int safety_poll_ticks = 10;       // one GET MODE to the safety module every so many ticks (≥ 1)
+  int activate_polls = 3;           // activate(): blocking polls for ACTIVE before it returns
+  // Zeroing: with zero_at_pose, an arm the safety module reports not zeroed has its positions
+  // defined from zero_pose_rad (the operator has put it there: the home pose by default).
+  bool zero_at_pose = false;
+  std::array<double, 4> zero_pose_rad = wam4::kHomeRad;
 };
 
-enum class StartupStep : std::uint8_t { kOk, kEnumerate, kWake, kReadProperties, kCheckPuck, kSetMode, kSend, kReadPosition };
+enum class StartupStep : std::uint8_t {
+  kOk, kEnumerate, kWake, kReadProperties, kCheckPuck, kSetMode, kSend, kReadPosition,
+  kSafetyModule, kSafetyLimits, kSafetyMode, kZero, kNotActive,
+};
 
 struct StartupReport {
   StartupStep failed_step = StartupStep::kOk;
@@ -84,6 +117,12 @@ struct StartupReport {
   std::uint32_t found_mask = 0;               // bit n set: node n answered GET STAT
   std::array<std::int32_t, 4> vers{}, cts{}, ipnm{}, pidx{};
   std::uint32_t defaulted_mask = 0;           // bit k: puck k+1's firmware lacks ROLE/IPNM/PIDX, defaults used
+  // The safety module: found, its VERS, its MODE when the start-up read it (-1: not read), the
+  // limits set (its units: m/s × 4096, puck torque units), and whether this start zeroed the arm.
+  bool safety = false;
+  std::int32_t safety_vers = 0, safety_mode = -1;
+  std::int32_t vl1 = 0, vl2 = 0, tl1 = 0, tl2 = 0;
+  bool zeroed_here = false;
   bool ok() const { return failed_step == StartupStep::kOk; }
 };
 
@@ -97,6 +136,11 @@ constexpr const char* startup_step_name(StartupStep s) noexcept {
     case StartupStep::kSetMode: return "setting MODE";
     case StartupStep::kSend: return "sending on the bus";
     case StartupStep::kReadPosition: return "reading the positions (GET P)";
+    case StartupStep::kSafetyModule: return "the safety module (node 10: missing, asleep or not a safety module)";
+    case StartupStep::kSafetyLimits: return "setting the safety limits (VL1, VL2, TL1, TL2, read back)";
+    case StartupStep::kSafetyMode: return "the safety module's MODE (E-stop, or it would not go IDLE)";
+    case StartupStep::kZero: return "zeroing (the safety module says the arm is not zeroed: put it at the home pose and zero it)";
+    case StartupStep::kNotActive: return "waiting for ACTIVE (press Shift-Activate on the pendant)";
   }
   return "?";
 }
@@ -124,10 +168,13 @@ struct BusMasterCounters {
   long conflict_ticks = 0;        // ticks held because of them (the master cannot tell which is this tick's)
   long bus_fault_stops = 0;       // stops because the controller went error-passive or bus-off
   long implausible_ticks = 0;     // ticks held because a position moved faster than max_joint_speed_rad_s
+  long safety_polls = 0;          // GET MODE to the safety module in ticks (its reply in the window)
+  long arming_ticks = 0;          // ticks run while waiting for ACTIVE (the pucks IDLE)
+  long safety_stops = 0;          // stops because the safety module left ACTIVE
 };
 
 // Why the master stopped (state kStopped).
-enum class MasterStop : std::uint8_t { kNone, kShutdown, kMissedReplies, kBusFault, kFailedStart };
+enum class MasterStop : std::uint8_t { kNone, kShutdown, kMissedReplies, kBusFault, kFailedStart, kShiftIdle, kEStop };
 
 constexpr const char* master_stop_name(MasterStop r) noexcept {
   switch (r) {
@@ -136,6 +183,8 @@ constexpr const char* master_stop_name(MasterStop r) noexcept {
     case MasterStop::kMissedReplies: return "replies missing for max_missed_ticks ticks";
     case MasterStop::kBusFault: return "the CAN controller went error-passive or bus-off";
     case MasterStop::kFailedStart: return "start-up or activation failed";
+    case MasterStop::kShiftIdle: return "the safety module went IDLE (Shift-Idle on the pendant)";
+    case MasterStop::kEStop: return "the safety module went to E-stop (the E-stop, or a heartbeat, velocity or torque fault)";
   }
   return "?";
 }
@@ -150,15 +199,17 @@ struct MasterTick {
   TickOutput<S> core;               // the core's output (valid when ran)
   std::array<std::int16_t, 4> puck_torque{};  // what was sent
   TickProfile profile;              // decode … encode, with a profiler set (set_profiler); else 0
+  bool activated = false;           // this tick saw the safety module ACTIVE after kArming: now kRunning
 };
 
 template <typename S>
 class WamBusMaster {
  public:
   static constexpr int Q = wam4::kJoints;
-  // kReady: started up, pucks IDLE. kRunning: TORQUE, ticking. kStopped: IDLE again (shutdown,
-  // deadline stop or a failed step).
-  enum class State : std::uint8_t { kUninitialised, kReady, kRunning, kStopped };
+  // kReady: started up, pucks IDLE. kArming: ticking, the pucks IDLE until the operator's
+  // Shift-Activate. kRunning: TORQUE, ticking. kStopped: IDLE again (shutdown, deadline or
+  // safety stop, or a failed step).
+  enum class State : std::uint8_t { kUninitialised, kReady, kArming, kRunning, kStopped };
 
   // `clock` (may be null) bounds every wait for replies in time: one window per request.
   WamBusMaster(can::CanTransport& bus, HybridController<S>& controller, const BusMasterConfig& cfg,
@@ -177,6 +228,24 @@ class WamBusMaster {
       if (!(r.found_mask & (1u << id))) return fail(r, StartupStep::kEnumerate, id, can::ProtocolStatus::kOk);
     if (cfg_.use_force_sensor && !(r.found_mask & (1u << can::node::kForceTorque)))
       return fail(r, StartupStep::kEnumerate, can::node::kForceTorque, can::ProtocolStatus::kOk);
+    // The safety module: awake from power-up, never woken by a host (as libbarrett does).
+    safety_ = (r.found_mask & (1u << can::node::kSafety)) != 0u;
+    if (!safety_ && cfg_.require_safety_module)
+      return fail(r, StartupStep::kSafetyModule, can::node::kSafety, can::ProtocolStatus::kOk);
+    if (safety_) {
+      std::int32_t stat = -1, role = -1, vers = -1;
+      constexpr std::uint8_t kSafety = can::node::kSafety;
+      if (get_property(kSafety, kStatId, stat) != can::ProtocolStatus::kOk ||
+          get_property(kSafety, can::kVersPropertyId, vers) != can::ProtocolStatus::kOk ||
+          get_property(kSafety, kRoleId, role) != can::ProtocolStatus::kOk)
+        return fail(r, StartupStep::kSafetyModule, kSafety, can::ProtocolStatus::kUnexpectedSender);
+      const auto rl = can::decode_role(role);
+      if (stat != static_cast<std::int32_t>(can::PuckStat::kReady) || !rl.ok() || rl.value != can::Role::kSafetyModule ||
+          !can::property_table(can::Role::kSafetyModule, static_cast<std::uint32_t>(vers)).ok())
+        return fail(r, StartupStep::kSafetyModule, kSafety, can::ProtocolStatus::kUnsupportedRole);
+      r.safety = true;
+      r.safety_vers = vers;
+    }
     // 2. Wake the pucks (and the F/T sensor) and wait for STAT = 2.
     for (std::uint8_t id : required)
       if (!wake(id)) return fail(r, StartupStep::kWake, id, can::ProtocolStatus::kOk);
@@ -232,6 +301,11 @@ class WamBusMaster {
     // 4. IDLE to all WAM pucks.
     if (!set_group(can::group::kAllWamPucks, mode_id_, static_cast<std::int32_t>(can::MotorMode::kIdle)))
       return fail(r, StartupStep::kSetMode, 0, can::ProtocolStatus::kOk);
+    // 5. The safety module: limits, MODE, ZERO.
+    if (safety_) {
+      const StartupStep st5 = start_safety(r, units);
+      if (st5 != StartupStep::kOk) return fail(r, st5, can::node::kSafety, can::ProtocolStatus::kOk);
+    }
     state_ = State::kReady;
     stop_reason_ = MasterStop::kNone;  // a new start after any stop
     return r;
@@ -240,14 +314,9 @@ class WamBusMaster {
   // The encoders once (GET P to the WAM group, the four replies), as joint angles. kReady or
   // kRunning; commands nothing. False (q untouched) when a reply is missing.
   bool read_positions(Vec<S, Q>& q) {
-    if (state_ != State::kReady && state_ != State::kRunning) return false;
-    if (!send(can::encode_get_position(p_id_).value)) return false;
+    if (state_ != State::kReady && state_ != State::kRunning && state_ != State::kArming) return false;
     std::array<std::int32_t, 4> counts{};
-    Window w;
-    const auto take = [&](const can::CanFrame& f) { take_position(f, counts, w); };
-    const int used = collect(0xFu, w.have, take);
-    if ((w.have & 0xFu) == 0xFu) linger(kMaxFramesPerWait - used, take);
-    if ((w.have & 0xFu) != 0xFu || w.conflict) return false;
+    if (!read_counts(counts)) return false;
     q = units_.counts_to_joint(counts);
     q_last_ = q;  // the reference of the first tick's plausibility check (the arm is braked until then)
     have_sample_ = true;
@@ -255,44 +324,54 @@ class WamBusMaster {
     return true;
   }
 
-  // MODE = TORQUE to all WAM pucks, read back from each; from kReady only (in any other state it
-  // changes nothing and reports kSetMode). On failure the pucks are put IDLE again and the
-  // master stops; the report says which puck did not follow.
-  StartupReport activate() {
+  // From kReady: the cycle starts with the pucks IDLE (kArming, header): tick() now runs, and
+  // the operator's Shift-Activate makes it kRunning. Refused (no change, kSetMode) in any other
+  // state, and (kSend) onto a bus that is error-passive or bus-off. Without a safety module
+  // (a bench set-up) it is activate().
+  StartupReport arm() {
     StartupReport r;
-    if (state_ != State::kReady) {  // not started up, already running, or stopped: no change
+    if (state_ != State::kReady) {  // not started up, already armed or running, or stopped: no change
       r.failed_step = StartupStep::kSetMode;
       return r;
     }
-    const std::uint8_t required[] = {can::node::kPuck1, can::node::kPuck2, can::node::kPuck3, can::node::kPuck4};
-    // Not onto a failing bus: error-passive or bus-off now refuses the start.
-    bus_base_ = bus_.controller_status();
-    bus_off_sent_ = false;
-    if (worse_than_warning(bus_base_.state)) {
-      r.failed_step = StartupStep::kSend;
+    if (!safety_) return activate_without_safety_module();
+    if (!bus_fit(r)) return r;
+    torque_mode_sent_ = true;  // from the operator's Activate on, the pucks take the torque frames
+    begin_cycle();
+    state_ = State::kArming;
+    return r;
+  }
+
+  // arm(), then up to activate_polls blocking polls of the safety module's MODE, each after a
+  // zero-torque frame (for tools and tests; the application ticks instead). kRunning once it
+  // reads ACTIVE and every puck reads MODE = TORQUE; else the report says why (kNotActive: still
+  // kArming, the operator has not activated; kSafetyMode: E-stop, the master stopped).
+  StartupReport activate() {
+    if (!safety_) return arm();
+    StartupReport r = arm();
+    if (!r.ok()) return r;
+    for (int i = 0; i < (cfg_.activate_polls < 1 ? 1 : cfg_.activate_polls); ++i) {
+      // A cycle's zero-torque frame (IDLE pucks ignore it), then the poll: what a waiting host does.
+      send(zero_torque_frame());
+      std::int32_t mode = -1;
+      if (get_property(can::node::kSafety, kModeId, mode) != can::ProtocolStatus::kOk) continue;
+      r.safety_mode = mode;
+      if (mode == static_cast<std::int32_t>(can::SafetyMode::kEStop)) {
+        stop_reason_ = MasterStop::kEStop;
+        shutdown();
+        return fail(r, StartupStep::kSafetyMode, can::node::kSafety, can::ProtocolStatus::kOk);
+      }
+      if (mode != static_cast<std::int32_t>(can::SafetyMode::kActive)) continue;
+      const std::uint8_t bad = puck_not_in(can::MotorMode::kTorque);
+      if (bad != 0) {
+        stop_reason_ = MasterStop::kFailedStart;
+        shutdown();
+        return fail(r, StartupStep::kSetMode, bad, can::ProtocolStatus::kOk);
+      }
+      state_ = State::kRunning;
       return r;
     }
-    torque_mode_sent_ = true;
-    bool ok = set_group(can::group::kAllWamPucks, mode_id_, static_cast<std::int32_t>(can::MotorMode::kTorque));
-    std::uint8_t bad = 0;
-    for (std::uint8_t id : required) {
-      std::int32_t mode = -1;
-      if (ok && (get_property(id, mode_id_, mode) != can::ProtocolStatus::kOk ||
-                 mode != static_cast<std::int32_t>(can::MotorMode::kTorque))) {
-        ok = false;
-        bad = id;
-      }
-    }
-    if (!ok) {
-      // Some pucks may be in TORQUE now: the whole stop, IDLE read back, not a single frame.
-      stop_reason_ = MasterStop::kFailedStart;
-      shutdown();
-      return fail(r, StartupStep::kSetMode, bad, can::ProtocolStatus::kOk);
-    }
-    vel_.reset();
-    missed_ = 0;
-    state_ = State::kRunning;
-    last_torque_ = zero_torque_frame();
+    r.failed_step = StartupStep::kNotActive;  // still kArming
     return r;
   }
 
@@ -313,8 +392,9 @@ class WamBusMaster {
   MasterTick<S> tick(const Vec<S, Q>& qd, const Vec<S, Q>& dqd, const Vec<S, Q>& ddqd, const Vec6<S>& wrench_desired,
                      std::uint32_t periods = 1) {
     MasterTick<S> out;
-    if (state_ != State::kRunning) return out;
+    if (state_ != State::kRunning && state_ != State::kArming) return out;
     ++counters_.ticks;
+    if (state_ == State::kArming) ++counters_.arming_ticks;
     since_sample_ += periods == 0u ? 1u : periods;
     // Nothing already waiting is an answer to this tick: a reply that came after its tick's
     // window (or anything else) is drained before the requests go out. (The protocol carries no
@@ -325,17 +405,31 @@ class WamBusMaster {
     if (!bus_ok()) return bus_stop(out);
     // Requests: positions from the WAM group, then the F/T sensor.
     const bool ft = sense_ft_;
+    // The safety module's MODE, every safety_poll_ticks ticks (the first tick after arm() too).
+    const long every = cfg_.safety_poll_ticks < 1 ? 1 : cfg_.safety_poll_ticks;
+    const bool poll = safety_ && (poll_count_++ % every) == 0;
     bool sent = send(can::encode_get_position(p_id_).value);
     if (ft) sent = send(can::encode_get_ft().value) && sent;
+    if (poll) {
+      sent = send(can::encode_get(can::make_id(can::node::kHost, can::node::kSafety, false), kModeId).value) && sent;
+      ++counters_.safety_polls;
+    }
     // Replies.
     std::array<std::int32_t, 4> counts{};
     Window w;
-    const std::uint32_t want = 0xFu | (ft ? 0x30u : 0u);
+    const std::uint32_t want = 0xFu | (ft ? 0x30u : 0u) | (poll ? 1u << kSafetySlot : 0u);
     Vec3<S> force = Vec3<S>::Zero(), moment = Vec3<S>::Zero();
+    std::int32_t safety_mode = -1;
     auto take = [&](const can::CanFrame& f) {
       const can::IdFields id = can::decode_id(f.id);
       if (id.is_group && id.receiver_or_group == can::group::kPosition) {
         take_position(f, counts, w);
+      } else if (poll && id.is_group && id.receiver_or_group == can::group::kPropertyReply &&
+                 id.sender == can::node::kSafety) {
+        const auto r = can::decode_property_reply_raw(f, can::node::kSafety);
+        if (!r.ok()) return count_bad(r.status);
+        if (r.value.property_id != kModeId) return count_unexpected();
+        if (admit(w, kSafetySlot, f)) safety_mode = r.value.value;
       } else if (!ft) {
         count_unexpected();
       } else if (id.is_group && (id.receiver_or_group == can::group::kFtForce || id.receiver_or_group == can::group::kFtTorque)) {
@@ -365,6 +459,23 @@ class WamBusMaster {
       if (ft) counters_.missing_ft += ((have & 0x10u) ? 0 : 1) + ((have & 0x20u) ? 0 : 1);
       miss(out);
       return out;
+    }
+    if (poll) {
+      // Only the pendant moves the arm into TORQUE (kArming → kRunning); anything but ACTIVE
+      // once running (Shift-Idle, the E-stop, a safety fault), or an E-stop while arming, stops
+      // the task at once. While arming, IDLE is the wait.
+      const bool active = safety_mode == static_cast<std::int32_t>(can::SafetyMode::kActive);
+      if (state_ == State::kArming && active) {
+        state_ = State::kRunning;
+        out.activated = true;
+      } else if (state_ == State::kRunning ? !active : safety_mode == static_cast<std::int32_t>(can::SafetyMode::kEStop)) {
+        ++counters_.safety_stops;
+        stop_reason_ = safety_mode == static_cast<std::int32_t>(can::SafetyMode::kIdle) ? MasterStop::kShiftIdle
+                                                                                         : MasterStop::kEStop;
+        shutdown();
+        out.ran = false;
+        return out;
+      }
     }
     std::uint32_t t0 = stamp();
     out.q = units_.counts_to_joint(counts);
@@ -463,6 +574,122 @@ class WamBusMaster {
 
  private:
   static constexpr std::uint8_t kStatId = 5;  // STAT is 5 in every table (spec §4)
+  static constexpr std::uint8_t kRoleId = 1;  // ROLE 1, MODE 8 in every current table
+  static constexpr std::uint8_t kModeId = 8;
+  static constexpr int kSafetySlot = 6;       // the safety module's MODE reply in a tick's Window
+  // libbarrett's SafetyModule::VELOCITY_FAULT_HISTORY_BUFFER_SIZE: SET IFAULT to it before
+  // the positions jump (SET P), so that the jump is not a velocity fault.
+  static constexpr std::int32_t kIgnoreVelocityFaults = 5;
+
+  // The old activate(), for a bench without a safety module: MODE = TORQUE to all WAM pucks,
+  // read back from each. On failure the pucks are put IDLE again and the master stops.
+  StartupReport activate_without_safety_module() {
+    StartupReport r;
+    if (!bus_fit(r)) return r;
+    torque_mode_sent_ = true;
+    bool ok = set_group(can::group::kAllWamPucks, mode_id_, static_cast<std::int32_t>(can::MotorMode::kTorque));
+    const std::uint8_t bad = ok ? puck_not_in(can::MotorMode::kTorque) : can::node::kPuck1;
+    if (!ok || bad != 0) {
+      // Some pucks may be in TORQUE now: the whole stop, IDLE read back, not a single frame.
+      stop_reason_ = MasterStop::kFailedStart;
+      shutdown();
+      return fail(r, StartupStep::kSetMode, bad, can::ProtocolStatus::kOk);
+    }
+    begin_cycle();
+    state_ = State::kRunning;
+    return r;
+  }
+  // Not onto a failing bus: error-passive or bus-off now refuses the start (kSend).
+  bool bus_fit(StartupReport& r) {
+    bus_base_ = bus_.controller_status();
+    bus_off_sent_ = false;
+    if (worse_than_warning(bus_base_.state)) {
+      r.failed_step = StartupStep::kSend;
+      return false;
+    }
+    return true;
+  }
+  void begin_cycle() {
+    vel_.reset();
+    missed_ = 0;
+    poll_count_ = 0;
+    last_torque_ = zero_torque_frame();
+  }
+  // The first puck (1..4) whose MODE does not read `mode`, or 0.
+  std::uint8_t puck_not_in(can::MotorMode mode) {
+    for (std::uint8_t id = can::node::kPuck1; id <= can::node::kPuck4; ++id) {
+      std::int32_t m = -1;
+      if (get_property(id, mode_id_, m) != can::ProtocolStatus::kOk || m != static_cast<std::int32_t>(mode)) return id;
+    }
+    return 0;
+  }
+  // SET a safety-module property, then GET it back: true if it reads the value.
+  bool set_safety(can::Property p, std::int32_t v, std::uint32_t vers) {
+    const auto id = can::property_id(p, can::Role::kSafetyModule, vers);
+    if (!id.ok()) return false;
+    if (!send(can::encode_set(can::make_id(can::node::kHost, can::node::kSafety, false), id.value, v).value)) return false;
+    std::int32_t back = -1;
+    return get_property(can::node::kSafety, id.value, back) == can::ProtocolStatus::kOk && back == v;
+  }
+  // Start-up step 5 (header): the limits, MODE and ZERO.
+  StartupStep start_safety(StartupReport& r, const can::PuckUnits& units) {
+    const auto vers = static_cast<std::uint32_t>(r.safety_vers);
+    double tl = 0.0;
+    for (int k = 0; k < Q; ++k) {
+      const double u = motor_torque_max(k) * static_cast<double>(units.ipnm[static_cast<std::size_t>(k)]);
+      if (u > tl) tl = u;
+    }
+    const double v = cfg_.velocity_fault_m_s * 4096.0;
+    if (!(v >= 0.0 && v < 2.0e9)) return StartupStep::kSafetyLimits;
+    r.tl2 = tl >= can::kTorqueMax ? can::kTorqueMax : static_cast<std::int32_t>(tl) + 1;
+    r.tl1 = static_cast<std::int32_t>(0.9 * r.tl2);
+    r.vl2 = static_cast<std::int32_t>(v);
+    r.vl1 = static_cast<std::int32_t>(0.9 * v);
+    if (!set_safety(can::Property::kVl2, r.vl2, vers) || !set_safety(can::Property::kVl1, r.vl1, vers) ||
+        !set_safety(can::Property::kTl2, r.tl2, vers) || !set_safety(can::Property::kTl1, r.tl1, vers))
+      return StartupStep::kSafetyLimits;
+    // MODE: a start never inherits an ACTIVE arm (its operator activates again after `start`).
+    std::int32_t mode = -1;
+    if (get_property(can::node::kSafety, kModeId, mode) != can::ProtocolStatus::kOk) return StartupStep::kSafetyMode;
+    if (mode == static_cast<std::int32_t>(can::SafetyMode::kActive)) {
+      send(can::encode_set(can::make_id(can::node::kHost, can::node::kSafety, false), kModeId,
+                           static_cast<std::int32_t>(can::SafetyMode::kIdle)).value);
+      if (get_property(can::node::kSafety, kModeId, mode) != can::ProtocolStatus::kOk ||
+          mode != static_cast<std::int32_t>(can::SafetyMode::kIdle))
+        return StartupStep::kSafetyMode;
+    }
+    r.safety_mode = mode;
+    // ZERO.
+    const auto zero_id = can::property_id(can::Property::kZero, can::Role::kSafetyModule, vers);
+    std::int32_t zero = -1;
+    if (!zero_id.ok() || get_property(can::node::kSafety, zero_id.value, zero) != can::ProtocolStatus::kOk)
+      return StartupStep::kZero;
+    if (zero == 1) return StartupStep::kOk;
+    if (!cfg_.zero_at_pose) return StartupStep::kZero;  // refused: nobody said where the arm is
+    // The operator has put the arm at zero_pose_rad: define the positions there (libbarrett's
+    // LowLevelWam::definePosition), check them, and tell the safety module.
+    Vec<S, Q> q0;
+    for (int j = 0; j < Q; ++j) q0(j) = sc<S>(cfg_.zero_pose_rad[static_cast<std::size_t>(j)]);
+    const can::PuckPositions want = units_.joint_to_counts(q0);
+    const auto ifault_id = can::property_id(can::Property::kIfault, can::Role::kSafetyModule, vers);
+    if (!ifault_id.ok() ||
+        !send(can::encode_set(can::make_id(can::node::kHost, can::node::kSafety, false), ifault_id.value,
+                              kIgnoreVelocityFaults).value))
+      return StartupStep::kZero;
+    for (std::size_t k = 0; k < 4; ++k)
+      if (!send(can::encode_set(can::make_id(can::node::kHost, static_cast<std::uint8_t>(k + 1), false), p_id_,
+                                want.counts[k]).value))
+        return StartupStep::kZero;
+    std::array<std::int32_t, 4> got{};
+    if (!read_counts(got)) return StartupStep::kZero;
+    for (std::size_t k = 0; k < 4; ++k) {
+      const std::int32_t d = got[k] - want.counts[k];
+      if (d > 1 || d < -1) return StartupStep::kZero;  // a braked arm does not move: the pucks did not take it
+    }
+    if (!set_safety(can::Property::kZero, 1, vers)) return StartupStep::kZero;
+    r.zeroed_here = true;
+    return StartupStep::kOk;
+  }
   static constexpr int kMaxFramesPerWait = 64;
   static constexpr int kMaxEnumerateStalls = 16;  // waits for a TX queue that does not drain
   // One 8-byte frame at 1 Mbit/s is at most 135 bits: a TX mailbox frees within 200 µs.
@@ -477,6 +704,30 @@ class WamBusMaster {
     return r;
   }
 
+  // GET P to the WAM group and the four counts; false if a reply is missing or two disagree.
+  bool read_counts(std::array<std::int32_t, 4>& counts) {
+    if (!send(can::encode_get_position(p_id_).value)) return false;
+    Window w;
+    const auto take = [&](const can::CanFrame& f) { take_position(f, counts, w); };
+    const int used = collect(0xFu, w.have, take);
+    if ((w.have & 0xFu) == 0xFu) linger(kMaxFramesPerWait - used, take);
+    return (w.have & 0xFu) == 0xFu && !w.conflict;
+  }
+
+  // The largest |motor torque| of motor k over the box |τ_j| ≤ limit_j (the core's configured
+  // limits, else the model's). Start-up only: double is fine here.
+  double motor_torque_max(int k) const {
+    const Transmission<S, Q> t = make_wam4_transmission<S>();
+    double motor_max = 0.0;
+    for (int j = 0; j < Q; ++j) {
+      const double cfg_limit = ScalarMath<S>::to_double(ctl_.config().torque_limit_nm(j));
+      const double limit = cfg_limit > 0.0 ? cfg_limit : ScalarMath<S>::to_double(ctl_.model().torque_limit(j));
+      const double g = ScalarMath<S>::to_double(t.j2mt(k, j));
+      motor_max += (g < 0.0 ? -g : g) * limit;
+    }
+    return motor_max;
+  }
+
   // The first puck (1..4) whose IPNM puts some torque within the joint limits beyond the 14-bit
   // range (±8191 units), or 0. Such a puck would saturate before the core's joint limits do, and
   // a saturated motor 2 or 3 (the differential drives joints 2 and 3 together) turns in-limit
@@ -484,18 +735,9 @@ class WamBusMaster {
   // core's in-limit torques 22.6 N·m on joint 2, whose limit is 20 (found by fuzzing). The WAM's
   // own IPNMs use at most 2,250 of the 8,191 units. Start-up only: double is fine here.
   std::uint8_t puck_beyond_torque_range(const can::PuckUnits& units) const {
-    const Transmission<S, Q> t = make_wam4_transmission<S>();
-    for (int k = 0; k < Q; ++k) {
-      double motor_max = 0.0;  // the largest |motor torque| over the box |τ_j| ≤ limit_j
-      for (int j = 0; j < Q; ++j) {
-        const double cfg_limit = ScalarMath<S>::to_double(ctl_.config().torque_limit_nm(j));
-        const double limit = cfg_limit > 0.0 ? cfg_limit : ScalarMath<S>::to_double(ctl_.model().torque_limit(j));
-        const double g = ScalarMath<S>::to_double(t.j2mt(k, j));
-        motor_max += (g < 0.0 ? -g : g) * limit;
-      }
-      if (motor_max * static_cast<double>(units.ipnm[static_cast<std::size_t>(k)]) > static_cast<double>(can::kTorqueMax))
+    for (int k = 0; k < Q; ++k)
+      if (motor_torque_max(k) * static_cast<double>(units.ipnm[static_cast<std::size_t>(k)]) > static_cast<double>(can::kTorqueMax))
         return static_cast<std::uint8_t>(k + 1);
-    }
     return 0;
   }
 
@@ -529,12 +771,12 @@ class WamBusMaster {
   std::uint32_t since(std::uint32_t t0) { return prof_ ? (prof_->cycles() - t0) & prof_mask_ : 0u; }
 
   // One request's replies: bit k of `have` for reply slot k (0–3 pucks 1–4, 4 F/T force, 5 F/T
-  // torque), the frame each slot was answered with, and whether a slot was answered twice with
+  // torque, 6 the safety module's MODE), the frame each slot was answered with, and whether a slot was answered twice with
   // different frames (then nobody can tell which of the two is this request's answer).
   struct Window {
     std::uint32_t have = 0;
     bool conflict = false;
-    std::array<can::CanFrame, 6> first{};
+    std::array<can::CanFrame, 7> first{};
   };
   // Whether f is slot k's reply (its first in this window); a second one is counted: a copy of
   // the first as a duplicate, anything else as a conflict.
@@ -784,6 +1026,8 @@ class WamBusMaster {
   can::CanFrame last_torque_{};
   int missed_ = 0;
   bool sense_ft_ = true;
+  bool safety_ = false;      // a safety module answered at start-up (the pucks enter TORQUE through it)
+  long poll_count_ = 0;      // ticks since arm(), for safety_poll_ticks
   Clock* prof_ = nullptr;
   std::uint32_t prof_mask_ = 0;
   BusMasterCounters counters_;

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "wam/sim/can_server.h"
 #include "wam/sim/cli_util.h"
 #include "wam/sim/experiment.h"
 #include "wam/sim/fault_plan.h"
@@ -33,6 +34,8 @@ struct CliOptions {
   FaultPlan faults;               // --fault SPEC (fault_plan.h): on the served bus; period_s from the control rate
   bool can_realtime = false;   // --time realtime (wall clock) or lockstep (default)
   double can_wait_s = 10.0;    // --wait: give up when no bus master has spoken within this
+  ServeOptions serve;          // --masters, --pendant, --unzeroed (can_server.h)
+  std::string pendant_fifo;    // --pendant-fifo PATH
   std::string out_dir = "out/wam-sim";
   bool compare = false;
   bool write_log = true;

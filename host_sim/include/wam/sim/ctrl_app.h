@@ -31,7 +31,8 @@ struct CtrlOptions {
   double rate_hz = 1000.0;        // --rate
   bool use_float = false;         // --float: the core in float, as on the M4F
   bool realtime = true;           // --time realtime (default) | lockstep
-  app::BusMasterConfig master;    // --reply-timeout, --max-missed, --no-ft
+  app::BusMasterConfig master;    // --reply-timeout, --max-missed, --no-ft, --zero-at, --bench
+  double activate_wait_s = 0.0;   // --activate-wait: give up waiting for Shift-Activate (0: never)
   std::uint32_t max_late_periods = 5;  // --max-late: a pacing overrun of this many periods stops the task
   std::string out_dir = "out/wam-ctrl";
   std::string candump_path;       // --candump FILE; empty: <out>/bus.log

@@ -2,8 +2,10 @@
 // safety module (10), answering on one CanTransport as spec sheet §4 says, and driving a Plant.
 //
 // What a host sees (spec §4):
-//  - Every node starts in STAT 0 (reset/monitor) and answers only VERS (0), ROLE (1) and
-//    STAT (5) there; SET STAT = 2 wakes it (STAT 2, ready), then it answers its full table.
+//  - The motor pucks and the F/T sensor start in STAT 0 (reset/monitor) and answer only VERS
+//    (0), ROLE (1) and STAT (5) there; SET STAT = 2 wakes them (STAT 2, ready), then they answer
+//    their full table. The safety module is awake (STAT 2) from power-up, as a real one is
+//    (libbarrett never wakes node 10).
 //    (The codec's tables::kMonitor lists VERS, STAT and LOAD; ROLE 1 is answered too, as a
 //    monitor-mode puck does, so that enumeration can identify nodes. LOAD is not modelled.)
 //  - Addressing: a frame to node n reaches only node n; group 0x404 (all WAM pucks) reaches
@@ -33,6 +35,48 @@
 //    so no position replies), MODE IDLE, no torque held (so the arm brakes), CTS, IPNM and PIDX
 //    as configured. Only SET STAT = 2 and a new set-up bring it back, as after power-up.
 //
+// The safety module and its pendant (node 10, issue 16; what libbarrett's SafetyModule,
+// ProductManager and LowLevelWam expect of a real one):
+//  - MODE 0 ESTOP, 1 IDLE, 2 ACTIVE (initially safety_initial_mode). Only the pendant moves it
+//    up: Shift-Activate takes IDLE to ACTIVE and puts every awake motor puck in TORQUE with zero
+//    torque held; Shift-Idle takes ACTIVE to IDLE (pucks IDLE), or ESTOP to IDLE once the E-stop
+//    is released (which clears a latched fault). A host's SET MODE may take it down (ACTIVE →
+//    IDLE, anything → ESTOP) but never up: ESTOP → IDLE and IDLE → ACTIVE are refused (counted),
+//    as libbarrett's SafetyModule::setMode says. A host's SET MODE = TORQUE to a puck is refused
+//    while the safety module is not ACTIVE (with no safety module configured it is accepted:
+//    a bench set-up).
+//  - E-stop (the button, or a host's SET MODE = 0): ESTOP, and the motor pucks lose power: they
+//    restart in their power-up state (monitor mode, IDLE, position lost) and ZERO is cleared, so
+//    a host must enumerate, wake and zero again (what libbarrett's cleanUpAfterEstop implies).
+//    The same single-puck restart (reset_puck) clears ZERO too: that puck's position is lost.
+//  - Faults while ACTIVE, latched until Shift-Idle: heartbeat (no GET P for
+//    heartbeat_timeout_s of simulated time: the host stopped its cycle), velocity (the elbow's
+//    or the tool point's speed above VL2/4096 m/s, checked at each GET P, the next IFAULT
+//    checks skipped; VL2 = 0 never faults), torque (a packed-torque slot beyond TL2 puck units;
+//    the frame is not applied). A fault idles the pucks (braked) and reads as MODE = ESTOP.
+//    VL1/TL1 are the warning levels (PEN's parameter bits).
+//  - ZERO (42): 1 once a host has zeroed the arm (SET ZERO = 1); initially `zeroed`. VL1, VL2,
+//    TL1, TL2 (45–48): read/write, SET LOAD = a property's id restores its default (after SET
+//    DEF = the same id: libbarrett's Puck::resetProperty). IFAULT (55): velocity checks to skip.
+//    PEN (43): the pendant as libbarrett's SafetyModule::getPendantState decodes it (bits 27–26
+//    the button held: 00 E-stop, 11 none; 25 the Activate light, 24 the Idle light; 23–16 the
+//    seven-segment character: 'A' active, '0' idle, 'E' E-stop, 'H' heartbeat fault, 'L' a
+//    velocity or torque limit fault; three bits per parameter VELOCITY, TORQUE, VOLTAGE,
+//    HEARTBEAT, OTHER from bit 0: 1 safe, 2 warning, 4 fault). SAFE (44): PEN's parameter bits.
+//  - The pendant: press() now, or `pendant`: timed actions (simulated time) and
+//    auto_activate, an operator who presses Shift-Activate whenever the WAM can be activated
+//    (IDLE, pucks 1–4 awake, no fault) and a host is waiting for it: its cycle runs (a packed-
+//    torque frame came while the WAM could be activated, as libbarrett's and our master's
+//    cycles start before the Activate) and it polls the safety module's MODE: the press
+//    happens as that GET MODE arrives, before it is answered. (A MODE read alone, as at a
+//    start-up, activates nothing.)
+//
+// Zeroing (issue 16): each motor puck's P is its encoder count plus an offset that SET P sets
+// (the position the host defines). With `zeroed` the offsets start at 0 (an arm zeroed by an
+// earlier program since power-up: P is the true count); without, at power-up P reads MECH,
+// the count within one motor revolution (an absolute encoder's reading), as after a restart.
+// MECH (66) is always the true count modulo CTS.
+//
 // F/T sensor (node 8): GET FT → force (group 10) and torque (group 11) frames from one sample
 // of plant.evaluate(τ).contact.wrench, τ the held joint torque (zero while braked), as the
 // sensor measures it (−Rᵀ f̂, tool frame, sensors.h noise/quantisation), minus the tare
@@ -52,7 +96,9 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <string>
+#include <vector>
 
 #include "wam/can/can_transport.h"
 #include "wam/can/puck_protocol.h"
@@ -62,6 +108,34 @@
 namespace wam::sim {
 
 enum class TimeMode { kLockstep, kRealTime };
+
+// The pendant's buttons (issue 16).
+enum class PendantButton : std::uint8_t { kShiftActivate, kShiftIdle, kEStop, kEStopRelease };
+const char* pendant_button_name(PendantButton b);
+// A press at simulated time at_s; at_s < 0: as soon as it can act (Shift-Activate: once the
+// WAM can be activated and a host is waiting; Shift-Idle: once it is ACTIVE or a released
+// E-stop waits; the E-stop and its release: at once).
+struct PendantAction {
+  PendantButton button = PendantButton::kShiftActivate;
+  double at_s = -1.0;
+};
+struct PendantScript {
+  bool auto_activate = true;            // an operator who activates whenever a host waits for it
+  std::vector<PendantAction> actions;  // done in order, each after the one before
+};
+// "auto", "manual" (nothing pressed but by press()), or comma-separated actions
+// `activate|idle|estop|release[@T]`, optionally starting with "auto,". False with *error.
+bool parse_pendant_script(const std::string& text, PendantScript* out, std::string* error);
+
+enum class SafetyFault : std::uint8_t { kNone, kHeartbeat, kVelocity, kTorque };
+const char* safety_fault_name(SafetyFault f);
+
+// The safety module's limits in its own units (spec sheet; libbarrett's SafetyModule): VL in
+// m/s × 4096 at the elbow and the tool point (0: never), TL in puck torque units.
+struct SafetyLimits {
+  std::int32_t vl1 = 7372, vl2 = 8192;  // 1.8 and 2.0 m/s: the simulator's EEPROM defaults
+  std::int32_t tl1 = 7372, tl2 = 8191;  // the whole 14-bit range: no tighter than saturation
+};
 
 struct VirtualWamConfig {
   std::uint32_t motor_vers = 200;     // VERS of the motor pucks (≥ 175, or < 61 for the old table)
@@ -83,6 +157,12 @@ struct VirtualWamConfig {
   std::uint64_t seed = 1;
   bool safety_module_present = true;
   bool ft_present = true;
+  // Issue 16: the safety module and the pendant (above).
+  bool zeroed = true;
+  can::SafetyMode safety_initial_mode = can::SafetyMode::kIdle;
+  double heartbeat_timeout_s = 0.25;
+  SafetyLimits safety_defaults;
+  PendantScript pendant;
 };
 
 // Empty if fine, else what is wrong.
@@ -103,6 +183,12 @@ struct VirtualWamCounters {
   long torque_frames_ignored_idle = 0;  // packed-torque frames that found a puck not in TORQUE
   long watchdog_trips = 0;
   long puck_resets = 0;        // reset_puck() calls
+  // The safety module and the pendant.
+  long activations = 0;        // IDLE → ACTIVE (Shift-Activate)
+  long safety_idles = 0;       // ACTIVE → IDLE (Shift-Idle or a host's SET MODE = 1)
+  long estops = 0;             // E-stops (button or host)
+  long safety_faults = 0;      // heartbeat, velocity and torque faults
+  long torque_refused = 0;     // a host's MODE = TORQUE while the safety module was not ACTIVE
   // What this node set sent.
   long sent_frames = 0;
   long sent_bits_worst_case = 0;  // spec §5
@@ -138,6 +224,8 @@ class VirtualWam {
   int tick_wall(double now_s);
   // Puck 1..4 resets to its power-up state (see above); other numbers are ignored.
   void reset_puck(int puck);
+  // The pendant: a button pressed now (ignored where it does nothing, as on the real pendant).
+  void press(PendantButton b);
 
   // Called for every accepted packed-torque frame, after the held torque is set and before
   // lockstep advances time: the plant is at the state the frame answers (wam-sim --can logs
@@ -157,6 +245,14 @@ class VirtualWam {
   int stat(int node_id) const;
   can::MotorMode motor_mode(int puck) const;  // puck 1..4
   can::SafetyMode safety_mode() const { return safety_mode_; }
+  SafetyFault safety_fault() const { return fault_; }
+  bool zeroed() const { return zero_; }
+  const SafetyLimits& safety_limits() const { return limits_; }
+  bool estop_held() const { return estop_held_; }
+  // The PEN property's value now (see above).
+  std::int32_t pendant_state() const;
+  // The position puck 1..4 reports (counts: the encoder plus the offset SET P defined).
+  std::int32_t reported_counts(int puck) const;
   // The puck units each puck holds (index = puck − 1; 0 when the puck is not in TORQUE) and
   // the joint torque they make (j2mpᵀ · units/IPNM), applied to the plant unless braked.
   const std::array<std::int16_t, 4>& held_units() const { return held_units_; }
@@ -174,6 +270,7 @@ class VirtualWam {
     std::int32_t cts = 4096;
     std::int32_t ipnm = 2700;
     std::int32_t pidx = 1;
+    std::int64_t p_offset = 0;  // P = encoder count + p_offset (SET P; 64-bit: any 32-bit SET fits)
   };
   struct Message {  // a GET or SET from the host
     bool is_set = false;
@@ -190,6 +287,19 @@ class VirtualWam {
   // VERS/ROLE/STAT, common to every node; true if handled.
   bool common_message(int node_id, int& stat, std::int32_t vers, std::int32_t role, const Message& m);
   void set_motor_mode(int puck, std::int32_t v);
+  // The safety module's transitions.
+  void activate_pucks();
+  void idle_pucks();
+  void estop();
+  void safety_fault(SafetyFault f);
+  bool activatable() const;
+  // Timed and as-soon-as-possible actions; Shift-Activate (asap, auto) only on a host's MODE poll.
+  void run_pendant(bool mode_poll);
+  void check_heartbeat();
+  void check_velocity();
+  void lose_position(int puck);  // P reads MECH again (power-up, restart)
+  std::int32_t true_counts(int puck) const;
+  bool answer_static(int node_id, can::Role role, std::uint32_t vers, can::Property p, const Message& m);
   void configure_conversion();
 
   void send(const can::CanFrame& f);
@@ -212,8 +322,20 @@ class VirtualWam {
   std::array<Puck, 4> pucks_{};
   std::array<std::int16_t, 4> held_units_{};
   int ft_stat_ = 0;
-  int safety_stat_ = 0;
+  int safety_stat_ = 2;  // awake from power-up
   can::SafetyMode safety_mode_ = can::SafetyMode::kIdle;
+  SafetyFault fault_ = SafetyFault::kNone;
+  SafetyFault warn_velocity_ = SafetyFault::kNone, warn_torque_ = SafetyFault::kNone;  // kNone or the kind, for PEN
+  bool zero_ = true;
+  bool estop_held_ = false;
+  bool host_waiting_ = false;  // a packed-torque frame while activatable: the host's cycle runs
+  SafetyLimits limits_;
+  std::int32_t def_id_ = -1;   // the last SET DEF
+  std::int32_t ifault_ = 0;    // velocity checks to skip
+  double last_position_request_t_ = 0.0;
+  std::size_t next_action_ = 0;
+  bool position_requested_ = false;  // a GET P in the frame being handled
+  std::map<std::uint32_t, std::int32_t> stored_;  // SETs of static properties (node << 8 | id)
   Vec6d tare_ = Vec6d::Zero();
   double t_ = 0.0;
   double last_torque_t_ = 0.0;
