@@ -347,6 +347,7 @@ class HostObserver final : public app::TickObserver<S> {
  public:
   HostObserver(std::ostream* csv, const HostTicks& ticks, double period) : csv_(csv), ticks_(ticks), T_(period) {}
   void on_tick(const app::TickRecord<S>& r) override {
+    if (r.waiting) return;  // ctrl.csv and the timing: the task's ticks
     const app::MasterTick<S>& mt = *r.out;
     const app::Reference<S>& ref = *r.ref;
     work_.push_back(static_cast<double>(r.work_us));
@@ -399,12 +400,15 @@ void run_with(BusRecorder& bus, const CtrlOptions& o, std::ostream* csv, const s
   HostConsole console(o.quiet, o.autostart, stop);
   HostObserver<S> obs(csv, ticks, 1.0 / o.rate_hz);
   bus.reset_counts();
-  // Count the start-up frames apart: the recorder is reset when the app reports TORQUE (its
-  // first phase report is the first frame after MODE = TORQUE was read back).
+  // Count the start-up frames apart: the recorder is reset when the cycle starts (the app asks
+  // for Shift-Activate, or reports TORQUE on a bench): from then on every tick is counted.
   struct Marker final : app::Console {
     Marker(HostConsole& c, BusRecorder& b, long* frames) : c_(c), b_(b), frames_(frames) {}
     void write(const char* text) override {
-      if (std::strncmp(text, "wam-app: TORQUE", 15) == 0) {
+      // The cycle starts: armed, waiting for Shift-Activate (or at once in TORQUE on a bench).
+      if (!started_ && (std::strncmp(text, "wam-app: waiting for ACTIVE", 27) == 0 ||
+                        std::strncmp(text, "wam-app: TORQUE", 15) == 0)) {
+        started_ = true;
         *frames_ = b_.sent().frames + b_.received().frames;
         b_.reset_counts();
       }
@@ -414,6 +418,7 @@ void run_with(BusRecorder& bus, const CtrlOptions& o, std::ostream* csv, const s
     HostConsole& c_;
     BusRecorder& b_;
     long* frames_;
+    bool started_ = false;
   };
   Marker marker(console, bus, &r->startup_frames);
   // The app holds the core, the master and the plan (a few KiB): on the heap here, static on the
@@ -435,6 +440,7 @@ void run_with(BusRecorder& bus, const CtrlOptions& o, std::ostream* csv, const s
   r->end = a->run(&obs);
   r->startup = a->startup_report();
   r->started = r->startup.ok() && r->end != app::AppEnd::kStartupFailed;
+  r->stop_reason = a->master_stop_reason();
   r->app = a->counters();
   r->sequence = a->sequence().result();
   r->counters = a->master_counters();
@@ -484,7 +490,7 @@ void run_ctrl(BusRecorder& bus, const CtrlOptions& o, std::ostream* csv, const s
 
 void write_ctrl_summary_json(std::ostream& os, const CtrlOptions& o, const CtrlResult& r) {
   const app::BusMasterCounters& c = r.counters;
-  char b[4096];
+  char b[6144];
   std::snprintf(
       b, sizeof b,
       "{\n"
@@ -496,6 +502,8 @@ void write_ctrl_summary_json(std::ostream& os, const CtrlOptions& o, const CtrlR
       "  \"zero_torque_ticks\": %ld,\n  \"idle_stops\": %ld,\n  \"missing_position\": %ld,\n  \"missing_ft\": %ld,\n"
       "  \"unexpected_frames\": %ld,\n  \"malformed_frames\": %ld,\n  \"send_failures\": %ld,\n"
       "  \"duplicate_replies\": %ld,\n  \"conflict_ticks\": %ld,\n  \"bus_fault_stops\": %ld,\n"
+      "  \"arming_ticks\": %ld,\n  \"safety_polls\": %ld,\n  \"safety_stops\": %ld,\n  \"stop_reason\": \"%s\",\n"
+      "  \"safety\": {\"found\": %s, \"vl1\": %d, \"vl2\": %d, \"tl1\": %d, \"tl2\": %d, \"zeroed_here\": %s},\n"
       "  \"stopped_by_master\": %s,\n  \"interrupted\": %s,\n"
       "  \"period_us\": %s,\n  \"jitter_us\": %s,\n  \"work_us\": %s,\n  \"late_us\": %s,\n"
       "  \"missed_deadlines\": %ld,\n  \"overruns\": %ld,\n"
@@ -509,7 +517,10 @@ void write_ctrl_summary_json(std::ostream& os, const CtrlOptions& o, const CtrlR
       o.sequence.path_only ? "path" : "full", app::app_end_name(r.end), r.app.phase_changes, r.app.telemetry_frames,
       r.app.ticks, r.ticks_planned, c.ticks, c.complete_ticks,
       c.held_ticks, c.zero_torque_ticks, c.idle_stops, c.missing_position, c.missing_ft, c.unexpected_frames,
-      c.malformed_frames, c.send_failures, c.duplicate_replies, c.conflict_ticks, c.bus_fault_stops, r.stopped_by_master ? "true" : "false", r.interrupted ? "true" : "false",
+      c.malformed_frames, c.send_failures, c.duplicate_replies, c.conflict_ticks, c.bus_fault_stops,
+      c.arming_ticks, c.safety_polls, c.safety_stops, app::master_stop_name(r.stop_reason), r.startup.safety ? "true" : "false",
+      static_cast<int>(r.startup.vl1), static_cast<int>(r.startup.vl2), static_cast<int>(r.startup.tl1),
+      static_cast<int>(r.startup.tl2), r.startup.zeroed_here ? "true" : "false", r.stopped_by_master ? "true" : "false", r.interrupted ? "true" : "false",
       pct_json(r.period_us).c_str(), pct_json(r.jitter_us).c_str(), pct_json(r.work_us).c_str(),
       pct_json(r.late_us).c_str(), r.missed_deadlines, r.overruns, r.startup_frames, r.tx.frames, r.rx.frames,
       r.tx.bits_worst_case + r.rx.bits_worst_case, r.tx.bits_unstuffed + r.rx.bits_unstuffed, r.frames_per_tick,

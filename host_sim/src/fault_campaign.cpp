@@ -403,6 +403,13 @@ class Run final : public app::TickSource, public app::Clock, public app::Console
         if (r_.end == AppEnd::kDeadlineStop && end_why_ != "missed-tick count")
           violation(k_, "a deadline stop where the policy said " + end_why_);
         break;
+      case AppEnd::kSafetyStop:
+        // The safety module (issue 16) stopped it: a fault it saw (a corrupted torque frame past
+        // TL2, a velocity past VL2), or a MODE reply the bus garbled. Clean, if something made it.
+        r_.outcome = FaultOutcome::kStoppedCleanly;
+        if (w.safety_fault() == SafetyFault::kNone && w.safety_mode() == can::SafetyMode::kActive && b.corrupted == 0)
+          violation(k_, "a safety stop with the safety module ACTIVE, no fault and nothing corrupted");
+        break;
       default:
         r_.outcome = FaultOutcome::kOther;
         violation(k_, std::string("ended otherwise: ") + app::app_end_name(r_.end));

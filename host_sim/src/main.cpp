@@ -179,6 +179,18 @@ std::string faults_json(const CliOptions& o, const BusCounters& k, long puck_res
   return b;
 }
 
+// The safety module's side of a run (issue 16), for summary.json.
+std::string safety_json(const VirtualWam& w) {
+  const VirtualWamCounters& c = w.counters();
+  char b[400];
+  std::snprintf(b, sizeof b,
+                "  \"safety\": {\"mode\": %d, \"fault\": \"%s\", \"zeroed\": %s, \"activations\": %ld, "
+                "\"safety_idles\": %ld, \"estops\": %ld, \"safety_faults\": %ld, \"torque_refused\": %ld},\n",
+                static_cast<int>(w.safety_mode()), safety_fault_name(w.safety_fault()), w.zeroed() ? "true" : "false",
+                c.activations, c.safety_idles, c.estops, c.safety_faults, c.torque_refused);
+  return b;
+}
+
 int serve_can(const CliOptions& o, const fs::path& dir) {
   wam::can::CanStatus st = wam::can::CanStatus::kOk;
   std::string error;
@@ -314,7 +326,8 @@ int serve_can(const CliOptions& o, const fs::path& dir) {
                 k.unknown_property, k.frames_not_for_us, k.watchdog_trips, sock ? sock->error_frames() : 0L);
   std::ofstream js(dir / "summary.json");
   write_summary_json(js, o.sim, m,
-                     extra + side.json(o) + (bridge ? faults_json(o, bridge->counters(), k.puck_resets) : std::string()));
+                     extra + safety_json(srv->wam()) + side.json(o) +
+                         (bridge ? faults_json(o, bridge->counters(), k.puck_resets) : std::string()));
   if (!js || (o.write_log && !csv.flush()) || (side.dump.is_open() && !side.dump.flush())) {
     std::cerr << "wam-sim: writing the output in " << dir.string() << " failed\n";
     return 1;
@@ -406,7 +419,7 @@ int run_membus(const CliOptions& o, const fs::path& dir) {
                 srv->path_scored() ? "true" : "false", srv->wam().counters().torque_frames);
   std::ofstream js(dir / "summary.json");
   write_summary_json(js, o.sim, m,
-                     extra + side.json(o) +
+                     extra + safety_json(srv->wam()) + side.json(o) +
                          (o.faults.any() ? faults_json(o, bus.counters(), srv->wam().counters().puck_resets) : std::string()));
   if (!js || (o.write_log && (!csv.flush() || !ctrl_csv.flush())) || (side.dump.is_open() && !side.dump.flush())) {
     std::cerr << "wam-sim: writing the output in " << dir.string() << " failed\n";

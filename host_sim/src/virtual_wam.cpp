@@ -358,7 +358,10 @@ void VirtualWam::run_pendant(bool mode_poll) {
     press(a.button);
     ++next_action_;
   }
-  if (mode_poll && cfg_.pendant.auto_activate && activatable() && host_waiting_) press(PendantButton::kShiftActivate);
+  if (mode_poll && cfg_.pendant.auto_activate && auto_armed_ && activatable() && host_waiting_) {
+    auto_armed_ = false;  // once per start: an operator who pressed Shift-Idle does not re-activate
+    press(PendantButton::kShiftActivate);
+  }
 }
 
 void VirtualWam::check_heartbeat() {
@@ -613,6 +616,7 @@ void VirtualWam::set_motor_mode(int puck, std::int32_t v) {
   if (v == static_cast<std::int32_t>(MotorMode::kIdle)) {
     p.mode = MotorMode::kIdle;
     held_units_[i] = 0;
+    auto_armed_ = true;  // a host's start (or stop): the auto operator may activate its next wait
   } else if (v == static_cast<std::int32_t>(MotorMode::kTorque)) {
     if (cfg_.safety_module_present && safety_mode_ != can::SafetyMode::kActive) {
       ++counters_.torque_refused;  // only the safety module's Activate (the pendant) enables torque
@@ -754,6 +758,12 @@ void VirtualWam::ft_message(const Message& m) {
       } else {
         send_ft(can::FtQuantity::kAccel, Vec6d::Zero());
       }
+      return;
+    case Property::kAx:
+    case Property::kAy:
+    case Property::kAz:  // one axis of the accelerometer (not modelled: 0 g, in A's raw units)
+      if (m.is_set) ++counters_.rejected_value;
+      else reply(node, m.property_id, 0);
       return;
     case Property::kFx: case Property::kFy: case Property::kFz:
     case Property::kTx: case Property::kTy: case Property::kTz: {

@@ -53,7 +53,8 @@ cat "$work/ctrl.out" "$work/sim.out"
 cs="$work/ctrl/summary.json"
 ss="$work/sim/summary.json"
 [ -s "$cs" ] && [ -s "$ss" ] || { bad "a summary.json is missing"; exit 1; }
-[ "$(json "$cs" complete_ticks)" = 1001 ] || bad "complete ticks $(json "$cs" complete_ticks), expected 1001"
+# The task's 1001 ticks and the 10 of the wait for the (automatic) Shift-Activate before them.
+[ "$(json "$cs" complete_ticks)" = 1011 ] || bad "complete ticks $(json "$cs" complete_ticks), expected 1011"
 for k in held_ticks zero_torque_ticks idle_stops missing_position missing_ft malformed_frames send_failures; do
   [ "$(json "$cs" $k)" = 0 ] || bad "wam-ctrl $k = $(json "$cs" $k), expected 0"
 done
@@ -62,7 +63,7 @@ done
 [ "$(json "$cs" frames_per_tick)" = 9.0000 ] || bad "frames per tick $(json "$cs" frames_per_tick), expected 9"
 [ "$(json "$cs" bits_per_tick_worst_case)" = 835.00 ] || bad "bits per tick $(json "$cs" bits_per_tick_worst_case), expected 835"
 lt "$(json "$cs" load_1khz)" 0.85 || bad "1 kHz load $(json "$cs" load_1khz) is not under 85 %"
-grep -q '"end": "the bus master put the arm idle"' "$ss" || bad "wam-sim did not see the master's shutdown"
+grep -q '"end": "the bus masters drove the arm and put it idle"' "$ss" || bad "wam-sim did not see the master's shutdown"
 [ "$(json "$ss" torque_frames)" -ge 1001 ] || bad "wam-sim saw $(json "$ss" torque_frames) torque frames"
 [ "$(json "$ss" malformed)" = 0 ] || bad "wam-sim counted malformed frames"
 rows=$(($(wc -l <"$work/sim/log.csv") - 1))  # the path's 1001 ticks, which wam-ctrl reported as its phase

@@ -45,11 +45,13 @@ cat "$w/ctrl.out" "$w/sim.out"
 cs="$w/ctrl/summary.json"
 ss="$w/sim/summary.json"
 [ -s "$cs" ] && [ -s "$ss" ] || { bad "a summary.json is missing"; exit 1; }
-[ "$(json "$cs" complete_ticks)" = 1001 ] || bad "complete ticks $(json "$cs" complete_ticks), expected 1001"
+# The task's 1001 ticks and the 10 of the wait for the (automatic) Shift-Activate before them.
+[ "$(json "$cs" complete_ticks)" = 1011 ] || bad "complete ticks $(json "$cs" complete_ticks), expected 1011"
+[ "$(json "$cs" arming_ticks)" = 10 ] || bad "arming ticks $(json "$cs" arming_ticks), expected 10"
 for k in held_ticks zero_torque_ticks missing_position missing_ft malformed_frames send_failures; do
   [ "$(json "$cs" $k)" = 0 ] || bad "wam-ctrl $k = $(json "$cs" $k), expected 0"
 done
-grep -q '"end": "the bus master put the arm idle"' "$ss" || bad "wam-sim did not see the master's shutdown"
+grep -q '"end": "the bus masters drove the arm and put it idle"' "$ss" || bad "wam-sim did not see the master's shutdown"
 [ "$(json "$ss" malformed)" = 0 ] || bad "wam-sim counted malformed frames"
 rows=$(($(wc -l <"$w/sim/log.csv") - 1))
 [ "$rows" -eq 1001 ] || bad "wam-sim log.csv has $rows rows, expected the path's 1001"

@@ -9,6 +9,7 @@
 
 #include <atomic>
 #include <cstring>
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <string>
@@ -35,7 +36,9 @@ struct Loop {
 
   explicit Loop(SimConfig c = {}, TimeMode mode = TimeMode::kLockstep) {
     std::string e;
-    server = VirtualWamServer::create(c, mode, arm, &sim_csv, &e);
+    ServeOptions so;
+    so.masters = 1;  // one master: the server's run ends when it has driven the arm and idled it
+    server = VirtualWamServer::create(c, mode, arm, &sim_csv, &e, so);
     EXPECT_TRUE(server) << e;
     bus.set_idle_hook([this] { server->step(0.0); });
     rec.log_to(&dump);
@@ -50,9 +53,19 @@ struct Loop {
     o.autostart = true;
     o.sequence.path_only = true;
     o.task.duration_s = duration;
+    o.master.velocity_fault_m_s = fault_speed(duration);
     return o;
   }
+  // The paper's path in `duration` s instead of 1 s moves 1/duration times as fast: so may the
+  // arm before the safety module's velocity fault (2.5 m/s for the 1 s path; issue 16).
+  static double fault_speed(double duration) { return 2.5 * std::max(1.0, 1.0 / duration); }
 };
+
+// The ticks of the task itself: the master's complete ticks less those it ran while waiting
+// for the operator's Shift-Activate (issue 16; the auto pendant activates at the first safety
+// poll after the cycle started, its 11th tick, which is the task's first), which all complete
+// in lockstep.
+long task_ticks(const CtrlResult& r) { return r.counters.complete_ticks - r.counters.arming_ticks; }
 
 long lines(const std::string& s) {
   long n = 0;
@@ -67,27 +80,31 @@ TEST(CtrlApp, RunsTheContactTaskThroughTheServer) {
   l.server->step(0.0);  // the shutdown's frames
   ASSERT_TRUE(r.started) << describe_startup_failure(r.startup);
   EXPECT_EQ(r.ticks_planned, 1001);
-  EXPECT_EQ(r.counters.complete_ticks, 1001);
+  EXPECT_EQ(task_ticks(r), 1001);
+  EXPECT_EQ(r.counters.arming_ticks, 10);
   EXPECT_EQ(r.counters.held_ticks + r.counters.zero_torque_ticks + r.counters.unexpected_frames, 0);
   EXPECT_FALSE(r.stopped_by_master);
   // The bus from what went through the recorder: 9 frames and 835 worst-case bits per tick
   // (spec §5: GET P, GET FT, 4 positions, 2 F/T, 1 packed torque), 83.5 % at 1 kHz; besides
   // them the application's telemetry (phase reports at the start and the end, one timing report
   // after the first second) and the stop: zero torque, MODE = IDLE, and MODE read back from the
-  // four pucks (confirmed).
+  // four pucks (confirmed); and every 10th tick of the cycle the safety module's GET MODE and
+  // its reply (the cycle's ticks 0, 10, ..., 1010: the 10 waiting ticks and the task's 1001).
   EXPECT_EQ(r.app.telemetry_frames, 3);
   EXPECT_EQ(r.app.phase_changes, 1);
   EXPECT_EQ(r.end, app::AppEnd::kDone);
-  EXPECT_EQ(r.tx.frames, 3 * 1001 + 3 + 2 + 4);
-  EXPECT_EQ(r.rx.frames, 6 * 1001 + 4);
+  EXPECT_EQ(r.counters.safety_polls, 102);
+  EXPECT_EQ(r.tx.frames, 3 * 1011 + 102 + 3 + 2 + 4);
+  EXPECT_EQ(r.rx.frames, 6 * 1011 + 102 + 4);
   EXPECT_EQ(r.counters.idle_confirmed, 1);
   EXPECT_EQ(r.counters.shutdown_frames, 2 + 4 + 4);
   EXPECT_EQ(r.counters.stale_frames, 0);
-  EXPECT_DOUBLE_EQ(r.frames_per_tick, 9.0);
-  EXPECT_DOUBLE_EQ(r.bits_per_tick, 835.0);
-  EXPECT_DOUBLE_EQ(r.load_1khz, 0.835);
-  EXPECT_DOUBLE_EQ(r.load_500hz, 0.4175);
-  EXPECT_LT(r.load_1khz, 0.85);
+  // 9 frames and 835 bits a tick, and a poll (2 frames, 65 + 115 bits) every 10th.
+  EXPECT_NEAR(r.frames_per_tick, 9.0 + 2.0 * 102 / 1011, 1e-9);
+  EXPECT_NEAR(r.bits_per_tick, 835.0 + 180.0 * 102 / 1011, 1e-9);
+  EXPECT_NEAR(r.load_1khz, r.bits_per_tick / 1000.0, 1e-12);
+  EXPECT_NEAR(r.load_500hz, r.bits_per_tick / 2000.0, 1e-12);
+  EXPECT_LT(r.load_1khz, 0.86);
   // The server: driven, then put idle by the master's shutdown.
   EXPECT_EQ(l.server->end(), ServeEnd::kMasterDone);
   const SimMetrics m = l.server->metrics();
@@ -137,7 +154,7 @@ TEST(CtrlApp, MatchesTheInProcessSimulatorWithinTheBusQuantisation) {
   Loop l(c);
   CtrlResult r;
   run_ctrl(l.rec, Loop::lockstep(), nullptr, nullptr, &r);
-  ASSERT_EQ(r.counters.complete_ticks, 1001);
+  ASSERT_EQ(task_ticks(r), 1001);
   const SimMetrics m = l.server->metrics();
   std::printf("[ measured ] in-process vs through the bus (no noise): joint RMS %.4g/%.4g/%.4g/%.4g vs "
               "%.4g/%.4g/%.4g/%.4g mrad, force RMS %.4g vs %.4g N\n",
@@ -183,8 +200,9 @@ TEST(CtrlApp, RunsTheFullSequenceAndTheServerScoresThePath) {
       for (const char* ph : {",approach", ",settle", ",path", ",lift-off"})
         if (row.size() > std::strlen(ph) && row.compare(row.size() - std::strlen(ph), std::strlen(ph), ph) == 0) ++force_rows;
     }
-    EXPECT_EQ(rows, r.counters.ticks);
-    EXPECT_EQ(r.rx.frames, 4 * rows + 2 * force_rows + 4);  // and the stop's MODE read-back
+    EXPECT_EQ(rows + r.counters.arming_ticks, r.counters.ticks);  // the waits for Activate: not the task's rows
+    // The waiting ticks hold the found pose with the F/T sensor off (the first phase is a move).
+    EXPECT_EQ(r.rx.frames, 4 * (rows + r.counters.arming_ticks) + 2 * force_rows + r.counters.safety_polls + 4);  // and the stop's MODE read-back
     std::printf("[ measured ] full sequence (%s): %ld ticks (%ld with F/T), path: joint RMS %.3g %.3g %.3g %.3g mrad, "
                 "force RMS %.3g N\n",
                 use_float ? "float" : "double", rows, force_rows, 1e3 * m.joint_rms_error_rad(0),
@@ -236,7 +254,7 @@ TEST(CtrlApp, TheArmMovesOnlyAfterAStartCommand) {
     Loop l;
     const CtrlResult r = run_typed("start\n", l);
     EXPECT_EQ(r.end, app::AppEnd::kDone);
-    EXPECT_EQ(r.counters.complete_ticks, 101);
+    EXPECT_EQ(task_ticks(r), 101);
   }
   dup2(saved, 0);
   close(saved);
@@ -298,6 +316,7 @@ TEST(ContactAppPorts, ABusOffEndsTheTaskAndANewRunStartsAgain) {
   app::AppConfig ac;
   ac.sequence.path_only = true;
   ac.task.duration_s = 0.3;
+  ac.master.velocity_fault_m_s = Loop::fault_speed(0.3);
   ac.lockstep = true;
   NodeFaults nf;
   nf.bus_off = TimeWindow{1.0, 2.0};
@@ -305,7 +324,8 @@ TEST(ContactAppPorts, ABusOffEndsTheTaskAndANewRunStartsAgain) {
   bool off = false;
   l.bus.set_idle_hook([&] {
     l.server->step(0.0);
-    if (!off && l.server->wam().counters().torque_frames == 100) {  // bus-off from the 101st tick on
+    // Bus-off from the task's 101st tick on (10 torque frames went out while waiting for Activate).
+    if (!off && l.server->wam().counters().torque_frames == 110) {
       l.bus.set_time(1.0);
       off = true;
     }
@@ -320,7 +340,7 @@ TEST(ContactAppPorts, ABusOffEndsTheTaskAndANewRunStartsAgain) {
     EXPECT_NE(console.log.find(line), std::string::npos) << line << "\n" << console.log;
   // Nothing got out: the pucks' own watchdog idles them.
   l.server->step(0.0);
-  EXPECT_EQ(l.server->wam().counters().torque_frames, 100);
+  EXPECT_EQ(l.server->wam().counters().torque_frames, 110);
   // A new run (start-up, the start command, TORQUE) once the bus is back.
   l.bus.set_time(2.0);
   console.polls = 0;
@@ -341,11 +361,13 @@ TEST(ContactAppPorts, ConsoleCommandsStatusUnknownAndIdleMidTask) {
   app::ContactApp<float> a(l.host, ticks, clock, console, ac);
   EXPECT_EQ(a.run(nullptr), app::AppEnd::kIdleCommand);
   l.server->step(0.0);
-  EXPECT_EQ(a.counters().ticks, 100 - 3 - 1);  // polls 4..99 ran a tick each
+  // Polls 4..99 ran a tick each: the first 10 waiting for Activate, then the task's.
+  EXPECT_EQ(a.counters().ticks, 100 - 3 - 1 - 10);
   for (int p = 1; p <= 4; ++p) EXPECT_EQ(l.server->wam().motor_mode(p), can::MotorMode::kIdle);
   for (const char* line : {"wam-app: ready, waiting for 'start'", "wam-app: unknown command (start, idle, status)",
-                           "wam-app: TORQUE: running the contact task", "wam-app: tick 0: move to approach",
-                           "wam-app: status: tick 36, move to approach", "wam-app: stopped by an idle command"})
+                           "wam-app: TORQUE (the safety module ACTIVE): running the contact task",
+                           "wam-app: tick 0: move to approach",
+                           "wam-app: status: tick 26, move to approach", "wam-app: stopped by an idle command"})
     EXPECT_NE(console.log.find(line), std::string::npos) << line << "\n" << console.log;
 }
 
@@ -378,6 +400,7 @@ TEST(ContactAppPorts, TheFailSafeIsArmedBeforeTorqueAndFedOnlyByCompletedTicks) 
   app::AppConfig ac;
   ac.sequence.path_only = true;
   ac.task.duration_s = 0.3;
+  ac.master.velocity_fault_m_s = Loop::fault_speed(0.3);
   ac.master.max_missed_ticks = 1000;  // the master holds and zeroes, but does not stop
   CountingFailSafe fs;
   fs.loop = &l;
@@ -391,15 +414,17 @@ TEST(ContactAppPorts, TheFailSafeIsArmedBeforeTorqueAndFedOnlyByCompletedTicks) 
   });
   app::ContactApp<float> a(l.host, ticks, clock, console, ac);
   a.set_fail_safe(&fs);
-  a.run(nullptr);
+  const app::AppEnd end = a.run(nullptr);
   l.server->step(0.0);
+  EXPECT_EQ(end, app::AppEnd::kDone) << app::app_end_name(end) << ", " << app::master_stop_name(a.master_stop_reason())
+                                     << ", " << safety_fault_name(l.server->wam().safety_fault());
   EXPECT_EQ(fs.arms, 1);
   EXPECT_TRUE(fs.idle_at_arm);
   EXPECT_EQ(fs.torque_frames_at_arm, 0);
   const app::BusMasterCounters& m = a.master_counters();
   EXPECT_GT(m.held_ticks + m.zero_torque_ticks, 0);
-  EXPECT_EQ(fs.feeds, m.complete_ticks);
-  EXPECT_LT(fs.feeds, a.counters().ticks);
+  EXPECT_EQ(fs.feeds, m.complete_ticks);  // the waits for Activate are fed too: the cycle runs
+  EXPECT_LT(fs.feeds, m.ticks);
   // The frames: all four torques zero to the lower WAM's group, MODE = IDLE to every puck.
   const auto t = can::decode_packed_torques(fs.frames.zero_torque);
   ASSERT_EQ(t.status, can::ProtocolStatus::kOk);
@@ -431,6 +456,7 @@ TEST(ContactAppPorts, TheProfileTimesEveryPartOfTheTicksThatRan) {
   app::AppConfig ac;
   ac.sequence.path_only = true;
   ac.task.duration_s = 0.2;
+  ac.master.velocity_fault_m_s = Loop::fault_speed(0.2);
   app::ContactApp<float> a(l.host, ticks, clock, console, ac);
   ASSERT_EQ(a.run(nullptr), app::AppEnd::kDone) << console.log;
   const app::ProfileStats& f = a.profile_force_law();
@@ -442,13 +468,15 @@ TEST(ContactAppPorts, TheProfileTimesEveryPartOfTheTicksThatRan) {
     EXPECT_EQ(f.mean(p), 1u) << app::tick_part_name(p);
     EXPECT_EQ(f.max(p), 1u) << app::tick_part_name(p);
   }
+  // Every 10th tick a 7th: the safety module's MODE (issue 16).
   EXPECT_EQ(f.mean(app::TickPart::kDecode), 6u);
+  EXPECT_EQ(f.max(app::TickPart::kDecode), 7u);
   EXPECT_EQ(f.total_mean(), 12u);
-  EXPECT_EQ(f.total_max(), 12u);
+  EXPECT_EQ(f.total_max(), 13u);
   // The report: a line per part, in the clock's unit (2 per count here).
   EXPECT_NE(console.log.find("wam-app: profile force-law: 201 ticks, in reads"), std::string::npos) << console.log;
-  EXPECT_NE(console.log.find("wam-app: profile force-law decode mean 12 max 12"), std::string::npos) << console.log;
-  EXPECT_NE(console.log.find("wam-app: profile force-law total mean 24 max 24"), std::string::npos) << console.log;
+  EXPECT_NE(console.log.find("wam-app: profile force-law decode mean 12 max 14"), std::string::npos) << console.log;
+  EXPECT_NE(console.log.find("wam-app: profile force-law total mean 24 max 26"), std::string::npos) << console.log;
   // Without a work counter (NoClock) nothing is timed and nothing reported.
   Loop l2;
   ScriptedTicks t2;
@@ -520,7 +548,7 @@ TEST(CtrlApp, FloatCoreRunsTheSameTask) {
   CtrlResult r;
   run_ctrl(l.rec, o, nullptr, nullptr, &r);
   ASSERT_TRUE(r.started);
-  EXPECT_EQ(r.counters.complete_ticks, 1001);
+  EXPECT_EQ(task_ticks(r), 1001);
   EXPECT_LT(l.server->metrics().joint_rms_error_rad.maxCoeff(), 1e-2);
 }
 
@@ -589,8 +617,10 @@ TEST(CtrlApp, MissingForceSensorNamesTheNode) {
   CtrlResult r2;
   run_ctrl(rec, o, nullptr, nullptr, &r2);
   EXPECT_TRUE(r2.started) << describe_startup_failure(r2.startup);
-  EXPECT_EQ(r2.counters.complete_ticks, 101);
-  EXPECT_DOUBLE_EQ(r2.frames_per_tick, 6.0);  // GET P, 4 positions, 1 torque frame
+  EXPECT_EQ(task_ticks(r2), 101);
+  // GET P, 4 positions, 1 torque frame; every 10th tick the safety poll (the cycle's 0 … 110).
+  EXPECT_DOUBLE_EQ(r2.frames_per_tick, 6.0 + 2.0 * r2.counters.safety_polls / r2.counters.ticks);
+  EXPECT_EQ(r2.counters.safety_polls, 12);
 }
 
 TEST(CtrlApp, ArmGoingSilentStopsTheRunAndTheServerSeesTheWatchdog) {
@@ -655,12 +685,14 @@ TEST(CtrlApp, RealTimePacingMeasuresPeriodsAndJitter) {
   // the clock), so on a loaded machine fewer than 51 ticks run; the periods add up either way.
   EXPECT_EQ(r.end, app::AppEnd::kDone);
   EXPECT_EQ(r.counters.complete_ticks, r.counters.ticks);
+  const long ticks = r.counters.ticks - r.counters.arming_ticks;  // the task's (issue 16: not the waits for Activate)
   if (r.app.missed_deadlines == 0) {
-    EXPECT_EQ(r.counters.ticks, 51);
+    EXPECT_EQ(ticks, 51);
   } else {  // the last skip may step past the path's end by up to max_late_periods − 1
-    EXPECT_GE(r.counters.ticks + r.app.missed_deadlines, 51);
-    EXPECT_LE(r.counters.ticks + r.app.missed_deadlines, 51 + 4);
+    EXPECT_GE(ticks + r.app.missed_deadlines, 51);
+    EXPECT_LE(ticks + r.app.missed_deadlines, 51 + 4);
   }
+  // The pacing is measured over every tick of the cycle, the waits for Activate included.
   EXPECT_EQ(r.period_us.n, r.counters.ticks - 1);
   EXPECT_EQ(r.jitter_us.n, r.counters.ticks - 1);
   EXPECT_EQ(r.late_us.n, r.counters.ticks);
@@ -700,9 +732,11 @@ TEST(CtrlApp, RealTimeServerFollowsTheClockItIsGiven) {
   run_ctrl(l.rec, o, nullptr, nullptr, &r);
   l.server->step(clock);
   ASSERT_TRUE(r.started);
-  EXPECT_EQ(r.counters.complete_ticks, 501);
+  EXPECT_EQ(task_ticks(r), 501);
   EXPECT_EQ(l.server->end(), ServeEnd::kMasterDone);
-  EXPECT_NEAR(l.server->wam().time(), 1.0, 0.01);  // 501 periods of 2 ms on the given clock
+  // 501 periods of 2 ms on the given clock, and the 10 of the wait for Activate before them.
+  EXPECT_EQ(r.counters.arming_ticks, 10);
+  EXPECT_NEAR(l.server->wam().time(), 1.0 + 10 * 0.002, 0.01);
   const SimMetrics m = l.server->metrics();
   std::printf("[ measured ] real-time server on a 500 Hz clock: joint RMS %.3g %.3g %.3g %.3g mrad, force RMS %.3g N\n",
               1e3 * m.joint_rms_error_rad(0), 1e3 * m.joint_rms_error_rad(1), 1e3 * m.joint_rms_error_rad(2),
@@ -724,7 +758,8 @@ TEST(CtrlApp, RealTimeServerTripsItsWatchdogWhenTheMasterStalls) {
     const long n = l.server->wam().counters().torque_frames;
     if (n != seen) {
       seen = n;
-      clock = 0.002 * static_cast<double>(n) + (n >= 100 ? 0.1 : 0.0) + 1e-4;  // a 0.1 s stall at tick 100
+      // A 0.1 s stall at the task's tick 100 (its 110th torque frame: 10 went out while waiting for Activate).
+      clock = 0.002 * static_cast<double>(n) + (n >= 110 ? 0.1 : 0.0) + 1e-4;
     }
     l.server->step(clock);
   });
@@ -732,7 +767,8 @@ TEST(CtrlApp, RealTimeServerTripsItsWatchdogWhenTheMasterStalls) {
   o.rate_hz = 500.0;
   CtrlResult r;
   run_ctrl(l.rec, o, nullptr, nullptr, &r);
-  EXPECT_EQ(l.server->end(), ServeEnd::kWatchdog);
+  EXPECT_EQ(l.server->end(), ServeEnd::kWatchdog) << safety_fault_name(l.server->wam().safety_fault()) << "; "
+                                                  << app::app_end_name(r.end);
   EXPECT_TRUE(l.server->wam().faults().watchdog_latched);
   EXPECT_EQ(l.server->wam().motor_mode(1), can::MotorMode::kIdle);
   EXPECT_EQ(l.server->metrics().ticks, 100);  // rows stop with the trip
@@ -758,8 +794,11 @@ TEST(CtrlApp, SummaryJsonNamesEverything) {
   run_ctrl(l.rec, o, nullptr, nullptr, &r);
   std::ostringstream js;
   write_ctrl_summary_json(js, o, r);
-  for (const char* k : {"\"complete_ticks\": 101", "\"frames_per_tick\": 9.0000", "\"bits_per_tick_worst_case\": 835.00",
-                        "\"load_1khz\": 0.8350", "\"load_500hz\": 0.4175", "\"period_us\"", "\"jitter_us\"",
+  // 101 task ticks and 10 waiting for Activate; 9 frames a tick and a safety poll every 10th
+  // (12 in 111 ticks: 9.2162 frames, 854.59 worst-case bits a tick).
+  for (const char* k : {"\"complete_ticks\": 111", "\"arming_ticks\": 10", "\"safety_polls\": 12",
+                        "\"frames_per_tick\": 9.2162", "\"bits_per_tick_worst_case\": 854.46",
+                        "\"load_1khz\": 0.8545", "\"load_500hz\": 0.4272", "\"period_us\"", "\"jitter_us\"",
                         "\"missed_deadlines\"", "\"started\": true", "\"time\": \"lockstep\""})
     EXPECT_NE(js.str().find(k), std::string::npos) << k << "\n" << js.str();
 }

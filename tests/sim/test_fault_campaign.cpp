@@ -65,8 +65,9 @@ TEST(FaultCampaign, WithoutFaultsEveryTickComputesAndTheTaskCompletes) {
   const FaultRunReport r = run_fault_case(FaultRunSpec{});
   EXPECT_EQ(r.violations, 0) << lines(r);
   EXPECT_EQ(r.outcome, FaultOutcome::kCompleted);
-  EXPECT_EQ(r.ticks, 1001);
-  EXPECT_EQ(r.ticks_computed, 1001);
+  // The task's 1001 ticks and the 10 before them, waiting for the (automatic) Shift-Activate.
+  EXPECT_EQ(r.ticks, 1011);
+  EXPECT_EQ(r.ticks_computed, 1011);
   EXPECT_EQ(r.injected, 0);
   EXPECT_LT(r.max_joint_error_rad, FaultRunSpec{}.joint_bound_rad);
   std::printf("[ measured ] fault-free run: worst joint error on the path %.2f mrad (bound %.0f mrad)\n",

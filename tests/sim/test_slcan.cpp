@@ -203,7 +203,9 @@ TEST(SlcanPort, TheContactTaskRunsOverAnSlcanLink) {
   Pair p;
   sim::SimConfig c;
   std::string err;
-  auto server = sim::VirtualWamServer::create(c, sim::TimeMode::kLockstep, *p.b, nullptr, &err);
+  sim::ServeOptions so;
+  so.masters = 1;  // the server's run ends when the master has driven the arm and idled it
+  auto server = sim::VirtualWamServer::create(c, sim::TimeMode::kLockstep, *p.b, nullptr, &err, so);
   ASSERT_TRUE(server) << err;
   std::atomic<bool> done{false};
   std::thread serve([&] {
@@ -227,7 +229,7 @@ TEST(SlcanPort, TheContactTaskRunsOverAnSlcanLink) {
   serve.join();
   ASSERT_TRUE(r.started) << sim::describe_startup_failure(r.startup);
   EXPECT_EQ(r.end, app::AppEnd::kDone);
-  EXPECT_EQ(r.counters.complete_ticks, 1001);
+  EXPECT_EQ(r.counters.complete_ticks - r.counters.arming_ticks, 1001);  // less the 10 waiting for Activate
   EXPECT_EQ(r.counters.held_ticks + r.counters.unexpected_frames + r.counters.malformed_frames, 0);
   EXPECT_EQ(server->end(), sim::ServeEnd::kMasterDone);
   const sim::SimMetrics m = server->metrics();

@@ -211,6 +211,9 @@ struct TickRecord {
   const MasterTick<S>* out = nullptr;
   S fz_measured = S(0);         // measured normal force (N, > 0 pushing), when the law ran with F/T
   std::uint32_t work_us = 0, work_cycles = 0;
+  // A tick of the wait for Shift-Activate (issue 16): the pucks IDLE, the sequence holding; k
+  // is then 0 and the task has not begun. The task's ticks have it false.
+  bool waiting = false;
 };
 
 template <typename S>
@@ -311,7 +314,7 @@ class ContactApp {
     period_ = sc<S>(1.0 / cfg_.rate_hz);
     const long per_second = static_cast<long>(cfg_.rate_hz + 0.5);
     ticks_.wait_next();  // the first tick on the schedule
-    if (wait_for_active(per_second)) run_task(per_second, observer);
+    run_task(per_second, observer);
     return finish();
   }
 
@@ -338,27 +341,69 @@ class ContactApp {
     return end_;
   }
 
-  // The task, from the operator's Activate on: one tick per period until its end (run()).
+  // The task (run()'s step 4): one tick per period until its end. While the master is kArming
+  // (issue 16) the ticks hold the found pose with the sequence not advancing and the pucks IDLE
+  // (they ignore the torque frames), until the operator's Shift-Activate on the pendant: the
+  // tick whose safety poll reads ACTIVE is the task's first (its torque the first the pucks
+  // apply, so the arm is held from that instant). The wait ends without a task on an idle
+  // command, the E-stop, a deadline or bus-fault stop, or activate_wait_ticks without an
+  // Activate; a reminder every ten seconds.
   void run_task(long per_second, TickObserver<S>* observer) {
-    say("wam-app: TORQUE (the safety module ACTIVE): running the contact task");
-    report_phase(0);
+    bool waiting = master_.state() == WamBusMaster<S>::State::kArming;
+    if (waiting) say("wam-app: waiting for ACTIVE: press Shift-Activate on the pendant (the pucks stay IDLE until then; 'idle' stops)");
+    else say("wam-app: TORQUE: running the contact task");  // a bench without a safety module
+    report_phase(0);  // before the first torque frame the pucks may apply (the server scores from it)
     long k = 0, sec_ticks = 0, sec_missed = 0;
     std::uint32_t sec_worst = 0, sec_sum = 0;
-    std::uint32_t periods = 1;
+    std::uint32_t periods = 1, waited = 0;
     for (;;) {
       const Command c = console_.poll();
       if (c == Command::kIdle) {
         end_ = AppEnd::kIdleCommand;
         break;
       }
-      if (c == Command::kStatus) status_line(k);
+      if (c == Command::kStatus) {
+        if (waiting) say("wam-app: armed, waiting for Shift-Activate on the pendant");
+        else status_line(k);
+      }
       if (c == Command::kUnknown) say("wam-app: unknown command (start, idle, status)");
       const std::uint32_t us0 = clock_.now_us(), cy0 = clock_.cycles();
       Step st;
       st.periods = periods;
+      st.hold = waiting;
       control_tick(st);
       if (fail_safe_ != nullptr && st.out.ran) fail_safe_->feed();
       const std::uint32_t work_us = clock_.now_us() - us0, work_cy = (clock_.cycles() - cy0) & prof_mask_;
+      if (waiting) {
+        const typename WamBusMaster<S>::State ms = master_.state();
+        if (ms != WamBusMaster<S>::State::kRunning && observer) {
+          TickRecord<S> rec;
+          rec.periods = periods;
+          rec.ref = &st.ref;
+          rec.out = &st.out;
+          rec.work_us = work_us;
+          rec.work_cycles = work_cy;
+          rec.waiting = true;
+          observer->on_tick(rec);
+        }
+        if (ms != WamBusMaster<S>::State::kRunning) {
+          if (ms != WamBusMaster<S>::State::kArming) {
+            end_ = stopped_end();
+            break;
+          }
+          ++waited;
+          if (cfg_.activate_wait_ticks != 0 && waited >= cfg_.activate_wait_ticks) {
+            end_ = AppEnd::kNotActivated;
+            break;
+          }
+          if (per_second > 0 && waited % static_cast<std::uint32_t>(10 * per_second) == 0)
+            say("wam-app: still waiting for Shift-Activate on the pendant");
+          periods = ticks_.wait_next();
+          continue;
+        }
+        waiting = false;  // this tick saw ACTIVE: the task's first
+        say("wam-app: TORQUE (the safety module ACTIVE): running the contact task");
+      }
       if (observer) {
         TickRecord<S> rec;
         rec.k = k;
@@ -412,45 +457,6 @@ class ContactApp {
     }
   }
 
-  // Step 4's wait (run()): the ticks run with the found pose held and the sequence not advancing,
-  // the pucks IDLE (they ignore the torque frames) until the operator's Shift-Activate; then the
-  // master is kRunning and the same torque is already going out. False (end_ set) when it ends
-  // first: an idle command, the E-stop, the master's deadline or bus-fault stop, or
-  // activate_wait_ticks without an Activate. A reminder once every ten seconds.
-  bool wait_for_active(long per_second) {
-    if (master_.state() == WamBusMaster<S>::State::kRunning) return true;  // a bench without a safety module
-    say("wam-app: waiting for ACTIVE: press Shift-Activate on the pendant (the pucks stay IDLE until then; 'idle' stops)");
-    for (std::uint32_t waited = 0;; ++waited) {
-      const Command c = console_.poll();
-      if (c == Command::kIdle) {
-        end_ = AppEnd::kIdleCommand;
-        return false;
-      }
-      if (c == Command::kStatus) say("wam-app: armed, waiting for Shift-Activate on the pendant");
-      if (c == Command::kUnknown) say("wam-app: unknown command (start, idle, status)");
-      Step st;
-      st.hold = true;
-      control_tick(st);
-      if (fail_safe_ != nullptr && st.out.ran) fail_safe_->feed();
-      const typename WamBusMaster<S>::State ms = master_.state();
-      if (ms == WamBusMaster<S>::State::kRunning) {
-        ticks_.wait_next();  // the task's first tick on the schedule
-        return true;
-      }
-      if (ms != WamBusMaster<S>::State::kArming) {
-        end_ = stopped_end();
-        return false;
-      }
-      if (cfg_.activate_wait_ticks != 0 && waited + 1 >= cfg_.activate_wait_ticks) {
-        end_ = AppEnd::kNotActivated;
-        return false;
-      }
-      if (per_second > 0 && waited > 0 && waited % static_cast<std::uint32_t>(10 * per_second) == 0)
-        say("wam-app: still waiting for Shift-Activate on the pendant");
-      ticks_.wait_next();
-    }
-  }
-
   // The AppEnd of a master that stopped by itself.
   AppEnd stopped_end() const {
     switch (master_.stop_reason()) {
@@ -466,6 +472,7 @@ class ContactApp {
 
   const AppCounters& counters() const { return counters_; }
   const BusMasterCounters& master_counters() const { return master_.counters(); }
+  MasterStop master_stop_reason() const { return master_.stop_reason(); }
   const StartupReport& startup_report() const { return startup_; }
   const TaskSequence<S>& sequence() const { return seq_; }
   // Each part of the ticks that ran (all), and of those that ran the force law (the contact
@@ -482,7 +489,7 @@ class ContactApp {
     S fz = S(0);
     bool phase_changed = false;
     std::uint32_t periods = 1;  // since the previous tick (the pacing's)
-    bool hold = false;          // waiting for ACTIVE: the sequence does not advance
+    bool hold = false;          // waiting for ACTIVE: the sequence does not advance (unless this tick saw it)
   };
 
   // One control tick: the sequence's reference, the master's tick (requests, replies, the core,
@@ -499,7 +506,8 @@ class ContactApp {
     st.out = master_.tick(st.ref.qd, st.ref.dqd, st.ref.ddqd, st.ref.wrench, st.periods);
     t0 = prof ? clock_.cycles() : 0u;
     st.fz = st.out.ran && st.ref.sense_ft ? -seq_.plane_normal().dot(st.out.wrench_measured.template head<3>()) : S(0);
-    st.phase_changed = st.hold ? false : seq_.advance(1, period_, st.out.ran, st.fz, st.out.q);
+    // Waiting for ACTIVE the sequence holds; the tick that saw ACTIVE is the task's first.
+    st.phase_changed = st.hold && !st.out.activated ? false : seq_.advance(1, period_, st.out.ran, st.fz, st.out.q);
     if (prof) {
       st.out.profile[TickPart::kSequence] = (clock_.cycles() - t0) & prof_mask_;
       st.out.profile[TickPart::kReference] = ref_counts;

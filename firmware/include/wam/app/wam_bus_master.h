@@ -169,7 +169,7 @@ struct BusMasterCounters {
   long bus_fault_stops = 0;       // stops because the controller went error-passive or bus-off
   long implausible_ticks = 0;     // ticks held because a position moved faster than max_joint_speed_rad_s
   long safety_polls = 0;          // GET MODE to the safety module in ticks (its reply in the window)
-  long arming_ticks = 0;          // ticks run while waiting for ACTIVE (the pucks IDLE)
+  long arming_ticks = 0;          // ticks run while waiting for ACTIVE (the pucks IDLE; the one that saw it not counted)
   long safety_stops = 0;          // stops because the safety module left ACTIVE
 };
 
@@ -405,9 +405,13 @@ class WamBusMaster {
     if (!bus_ok()) return bus_stop(out);
     // Requests: positions from the WAM group, then the F/T sensor.
     const bool ft = sense_ft_;
-    // The safety module's MODE, every safety_poll_ticks ticks (the first tick after arm() too).
+    // The safety module's MODE, every safety_poll_ticks ticks (the first tick after arm() too),
+    // and in the tick after one with replies missing: an E-stop cuts the pucks' power, so their
+    // replies stop; the safety module still answers, and says why.
     const long every = cfg_.safety_poll_ticks < 1 ? 1 : cfg_.safety_poll_ticks;
-    const bool poll = safety_ && (poll_count_++ % every) == 0;
+    const bool cadence = (poll_count_++ % every) == 0;
+    const bool poll = safety_ && (cadence || poll_after_miss_);
+    poll_after_miss_ = false;
     bool sent = send(can::encode_get_position(p_id_).value);
     if (ft) sent = send(can::encode_get_ft().value) && sent;
     if (poll) {
@@ -429,6 +433,8 @@ class WamBusMaster {
         const auto r = can::decode_property_reply_raw(f, can::node::kSafety);
         if (!r.ok()) return count_bad(r.status);
         if (r.value.property_id != kModeId) return count_unexpected();
+        // A MODE the safety module has not (0, 1, 2 only) is garbled: no reply (held, asked again).
+        if (r.value.value < 0 || r.value.value > 2) return count_bad(can::ProtocolStatus::kValueOutOfRange);
         if (admit(w, kSafetySlot, f)) safety_mode = r.value.value;
       } else if (!ft) {
         count_unexpected();
@@ -452,6 +458,8 @@ class WamBusMaster {
     if (!bus_ok()) return bus_stop(out);
     const std::uint32_t have = w.have;
     if (!sent || (have & want) != want || w.conflict) {
+      if (poll && (have & (1u << kSafetySlot)) && safety_stop(safety_mode, out)) return out;
+      poll_after_miss_ = safety_;
       if (sent && (have & want) != want) ++counters_.late_windows;
       if (w.conflict) ++counters_.conflict_ticks;
       for (int k = 0; k < 4; ++k)
@@ -468,12 +476,8 @@ class WamBusMaster {
       if (state_ == State::kArming && active) {
         state_ = State::kRunning;
         out.activated = true;
-      } else if (state_ == State::kRunning ? !active : safety_mode == static_cast<std::int32_t>(can::SafetyMode::kEStop)) {
-        ++counters_.safety_stops;
-        stop_reason_ = safety_mode == static_cast<std::int32_t>(can::SafetyMode::kIdle) ? MasterStop::kShiftIdle
-                                                                                         : MasterStop::kEStop;
-        shutdown();
-        out.ran = false;
+        --counters_.arming_ticks;  // the tick that saw ACTIVE is the task's first, not a wait
+      } else if (safety_stop(safety_mode, out)) {
         return out;
       }
     }
@@ -613,6 +617,7 @@ class WamBusMaster {
     vel_.reset();
     missed_ = 0;
     poll_count_ = 0;
+    poll_after_miss_ = false;
     last_torque_ = zero_torque_frame();
   }
   // The first puck (1..4) whose MODE does not read `mode`, or 0.
@@ -702,6 +707,19 @@ class WamBusMaster {
     state_ = State::kStopped;
     if (stop_reason_ == MasterStop::kNone) stop_reason_ = MasterStop::kFailedStart;
     return r;
+  }
+
+  // A safety-module MODE that ends the task: anything but ACTIVE once running, the E-stop while
+  // arming (IDLE is the wait then). Stops at once (zero torque, MODE = IDLE) and says so.
+  bool safety_stop(std::int32_t mode, MasterTick<S>& out) {
+    const bool active = mode == static_cast<std::int32_t>(can::SafetyMode::kActive);
+    const bool stop = state_ == State::kRunning ? !active : mode == static_cast<std::int32_t>(can::SafetyMode::kEStop);
+    if (!stop) return false;
+    ++counters_.safety_stops;
+    stop_reason_ = mode == static_cast<std::int32_t>(can::SafetyMode::kIdle) ? MasterStop::kShiftIdle : MasterStop::kEStop;
+    shutdown();
+    out.ran = false;
+    return true;
   }
 
   // GET P to the WAM group and the four counts; false if a reply is missing or two disagree.
@@ -1028,6 +1046,7 @@ class WamBusMaster {
   bool sense_ft_ = true;
   bool safety_ = false;      // a safety module answered at start-up (the pucks enter TORQUE through it)
   long poll_count_ = 0;      // ticks since arm(), for safety_poll_ticks
+  bool poll_after_miss_ = false;  // the last tick missed replies: this one asks the safety module
   Clock* prof_ = nullptr;
   std::uint32_t prof_mask_ = 0;
   BusMasterCounters counters_;

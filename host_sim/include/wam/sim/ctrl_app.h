@@ -57,6 +57,7 @@ struct CtrlResult {
   app::StartupReport startup;
   bool started = false;             // the arm started up (pucks ready)
   app::AppEnd end = app::AppEnd::kNone;
+  app::MasterStop stop_reason = app::MasterStop::kNone;  // why the master stopped (safety stops: which)
   app::AppCounters app;             // ticks, missed deadlines, phase changes, telemetry frames
   app::SequenceResult sequence = app::SequenceResult::kRunning;
   app::BusMasterCounters counters;

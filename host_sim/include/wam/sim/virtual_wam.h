@@ -69,7 +69,9 @@
 //    torque frame came while the WAM could be activated, as libbarrett's and our master's
 //    cycles start before the Activate) and it polls the safety module's MODE: the press
 //    happens as that GET MODE arrives, before it is answered. (A MODE read alone, as at a
-//    start-up, activates nothing.)
+//    start-up, activates nothing.) Once per start: after it the auto operator presses again
+//    only when a host has sent MODE = IDLE to the pucks (every start-up does, and every stop),
+//    so a Shift-Idle (press()) or a fault is not undone by the next poll.
 //
 // Zeroing (issue 16): each motor puck's P is its encoder count plus an offset that SET P sets
 // (the position the host defines). With `zeroed` the offsets start at 0 (an arm zeroed by an
@@ -329,6 +331,7 @@ class VirtualWam {
   bool zero_ = true;
   bool estop_held_ = false;
   bool host_waiting_ = false;  // a packed-torque frame while activatable: the host's cycle runs
+  bool auto_armed_ = true;     // auto_activate may press (again after a host's MODE = IDLE to the pucks)
   SafetyLimits limits_;
   std::int32_t def_id_ = -1;   // the last SET DEF
   std::int32_t ifault_ = 0;    // velocity checks to skip
