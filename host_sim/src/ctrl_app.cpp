@@ -114,7 +114,7 @@ bool parse_ctrl_cli(const std::vector<std::string>& args, CtrlOptions* o, std::s
     if (a == "--bench") { o->master.require_safety_module = false; continue; }
     if (a == "--zero-at-home") {
       o->master.zero_at_pose = true;
-      o->master.zero_pose_rad = wam4::kHomeRad;
+      o->master.zero_pose_rad = app::BusMasterConfig{}.zero_pose_rad;  // the home pose
       continue;
     }
     if (!next_value(args, i,
@@ -165,7 +165,7 @@ bool parse_ctrl_cli(const std::vector<std::string>& args, CtrlOptions* o, std::s
       if (!to_vec4(v, &q) || !q.allFinite() || (q.array().abs() > 10.0).any())
         return bad_value("expected four joint angles q1,q2,q3,q4 in rad");
       o->master.zero_at_pose = true;
-      for (int j = 0; j < 4; ++j) o->master.zero_pose_rad[static_cast<std::size_t>(j)] = q(j);
+      for (int j = 0; j < 4; ++j) o->master.zero_pose_rad[static_cast<std::size_t>(j)] = static_cast<float>(q(j));
     } else if (a == "--velocity-limit") {
       if (!to_double(v, &d) || d <= 0.0 || d > 10.0) return bad_value("expected m/s within (0, 10]");
       o->master.velocity_fault_m_s = d;

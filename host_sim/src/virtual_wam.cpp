@@ -27,7 +27,6 @@ using can::Role;
 constexpr std::uint8_t kVersId = 0;
 constexpr std::uint8_t kRoleId = 1;
 constexpr std::uint8_t kStatId = 5;
-constexpr std::uint8_t kModeId = 8;  // MODE stays 8 in every motor table; the safety module's MODE
 
 constexpr int kStatMonitor = static_cast<int>(can::PuckStat::kResetMonitor);
 constexpr int kStatReady = static_cast<int>(can::PuckStat::kReady);

@@ -60,9 +60,11 @@ for k in held_ticks zero_torque_ticks idle_stops missing_position missing_ft mal
 done
 # Every tick on the wire: GET P, GET FT, 4 positions, 2 F/T, 1 packed torque = 9 frames, and
 # 835 worst-case bits (spec sheet §5): 83.5 % of 1 Mbit/s at 1 kHz.
-[ "$(json "$cs" frames_per_tick)" = 9.0000 ] || bad "frames per tick $(json "$cs" frames_per_tick), expected 9"
-[ "$(json "$cs" bits_per_tick_worst_case)" = 835.00 ] || bad "bits per tick $(json "$cs" bits_per_tick_worst_case), expected 835"
-lt "$(json "$cs" load_1khz)" 0.85 || bad "1 kHz load $(json "$cs" load_1khz) is not under 85 %"
+# 9 frames and 835 worst-case bits a tick (spec §5), and every 10th tick the safety module's
+# GET MODE and its reply (2 frames, 180 bits; issue 16): 102 polls in the 1,011 ticks.
+[ "$(json "$cs" frames_per_tick)" = 9.2018 ] || bad "frames per tick $(json "$cs" frames_per_tick), expected 9.2018"
+[ "$(json "$cs" bits_per_tick_worst_case)" = 853.16 ] || bad "bits per tick $(json "$cs" bits_per_tick_worst_case), expected 853.16"
+lt "$(json "$cs" load_1khz)" 0.86 || bad "1 kHz load $(json "$cs" load_1khz) is not under 86 %"
 grep -q '"end": "the bus masters drove the arm and put it idle"' "$ss" || bad "wam-sim did not see the master's shutdown"
 [ "$(json "$ss" torque_frames)" -ge 1001 ] || bad "wam-sim saw $(json "$ss" torque_frames) torque frames"
 [ "$(json "$ss" malformed)" = 0 ] || bad "wam-sim counted malformed frames"

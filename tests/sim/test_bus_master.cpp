@@ -698,7 +698,7 @@ TEST(BusMaster, AnUnzeroedArmIsRefusedUnlessTheOperatorSaysWhereItIs) {
   const Vec4d q0 = probe.planner.initial_q();
   BusMasterConfig mc;
   mc.zero_at_pose = true;
-  for (int j = 0; j < 4; ++j) mc.zero_pose_rad[static_cast<std::size_t>(j)] = q0(j);
+  for (int j = 0; j < 4; ++j) mc.zero_pose_rad[static_cast<std::size_t>(j)] = static_cast<float>(q0(j));
   Rig r(vc, mc);
   const app::StartupReport rep = r.master->startup();
   ASSERT_TRUE(rep.ok()) << app::startup_step_name(rep.failed_step);

@@ -102,7 +102,9 @@ struct BusMasterConfig {
   // Zeroing: with zero_at_pose, an arm the safety module reports not zeroed has its positions
   // defined from zero_pose_rad (the operator has put it there: the home pose by default).
   bool zero_at_pose = false;
-  std::array<double, 4> zero_pose_rad = wam4::kHomeRad;
+  // float: the config is held twice in the image (app and master), RAM counted (check-image).
+  std::array<float, 4> zero_pose_rad{static_cast<float>(wam4::kHomeRad[0]), static_cast<float>(wam4::kHomeRad[1]),
+                                     static_cast<float>(wam4::kHomeRad[2]), static_cast<float>(wam4::kHomeRad[3])};
 };
 
 enum class StartupStep : std::uint8_t {
@@ -674,7 +676,7 @@ class WamBusMaster {
     // The operator has put the arm at zero_pose_rad: define the positions there (libbarrett's
     // LowLevelWam::definePosition), check them, and tell the safety module.
     Vec<S, Q> q0;
-    for (int j = 0; j < Q; ++j) q0(j) = sc<S>(cfg_.zero_pose_rad[static_cast<std::size_t>(j)]);
+    for (int j = 0; j < Q; ++j) q0(j) = sc<S>(static_cast<double>(cfg_.zero_pose_rad[static_cast<std::size_t>(j)]));
     const can::PuckPositions want = units_.joint_to_counts(q0);
     const auto ifault_id = can::property_id(can::Property::kIfault, can::Role::kSafetyModule, vers);
     if (!ifault_id.ok() ||
