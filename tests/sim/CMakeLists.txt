@@ -80,3 +80,10 @@ target_link_libraries(test_fault_plan PRIVATE wam::sim)
 # checker's own tests.
 wam_test(test_fault_campaign LABELS sim safety campaign)
 target_link_libraries(test_fault_campaign PRIVATE wam::sim)
+
+# Issue 16's compatibility client: libbarrett's standard start-up and run, played frame by frame
+# by our own code (barrett_client.h; libbarrett is neither included nor built), on SocketCAN.
+add_executable(wam-barrett-client barrett_client_main.cpp barrett_client.cpp)
+target_link_libraries(wam-barrett-client PRIVATE wam::sim)
+target_include_directories(wam-barrett-client PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+wam_warnings(wam-barrett-client)
