@@ -390,6 +390,14 @@ std::optional<int> BarrettClient::poll_mode(const std::string& step) {
     return std::nullopt;
   }
   last_mode_ = *m;
+  if (braked_violation_) {
+    if (*m != kModeActive) {
+      fail(ex_[*braked_violation_], braked_note_);
+      braked_violation_.reset();
+      return std::nullopt;
+    }
+    braked_violation_.reset();  // activated between the polls: the movement was allowed
+  }
   return *m;
 }
 
@@ -621,7 +629,6 @@ bool BarrettClient::cycle(const std::array<double, 4>& extra_nm, const std::stri
   ++cycles_;
   std::array<std::int32_t, 4> p{};
   const std::array<std::int32_t, 4> before = pp_;
-  const int mode_before = last_mode_;
   if (!get_positions(step, &p)) {
     // LowLevelWamWrapper::Source::operate: the update failed; E-stop if the safety MODE reads 0.
     Exchange& failed = ex_.back();
@@ -641,15 +648,22 @@ bool BarrettClient::cycle(const std::array<double, 4>& extra_nm, const std::stri
     return false;
   }
   pp_ = p;
-  if (cfg_.check_braked && cycles_ > 1 && mode_before != kModeActive && last_mode_ != kModeActive && mode_before >= 0) {
-    // Not ACTIVE since the last cycle: the pucks ignore torques and the arm is braked.
+  // Braked: the previous cycle began after a MODE poll had read "not ACTIVE", and so did this
+  // one: the arm must not have moved in between (the pucks ignore torques while IDLE). The
+  // operator may press Shift-activate between two polls, so a movement is only a failure once
+  // the next poll still reads "not ACTIVE" (poll_mode decides).
+  const bool not_active = last_mode_ >= 0 && last_mode_ != kModeActive;
+  if (cfg_.check_braked && prev_cycle_not_active_ && not_active && !braked_violation_) {
     for (int i = 0; i < 4; ++i)
-      if (std::abs(p[static_cast<std::size_t>(i)] - before[static_cast<std::size_t>(i)]) > 1)
-        return fail(ex_.back(), "puck " + std::to_string(i + 1) + " moved from " +
-                                    std::to_string(before[static_cast<std::size_t>(i)]) + " to " +
-                                    std::to_string(p[static_cast<std::size_t>(i)]) +
-                                    " counts while the safety module is not ACTIVE (the arm must be braked)");
+      if (std::abs(p[static_cast<std::size_t>(i)] - before[static_cast<std::size_t>(i)]) > 1) {
+        braked_violation_ = ex_.size() - 1;
+        braked_note_ = "puck " + std::to_string(i + 1) + " moved from " + std::to_string(before[static_cast<std::size_t>(i)]) +
+                       " to " + std::to_string(p[static_cast<std::size_t>(i)]) +
+                       " counts while the safety module was not ACTIVE (the arm must be braked)";
+        break;
+      }
   }
+  prev_cycle_not_active_ = not_active;
   // Our wam_main's torque: gravity compensation at the measured angles plus the extra;
   // LowLevelWam::setTorques: pt = j2pt · τ, j2pt = diag(IPNM) · m2jpᵀ; sendPackedTorques:
   // floor(saturate(pt, 8191)).
@@ -861,7 +875,7 @@ bool BarrettClient::check_property_tables() {
     if (t.ok())
       for (std::size_t i = 0; i < t.value.size; ++i)
         if (seen.insert(t.value.entries[i].id).second)
-          ids.emplace_back(t.value.entries[i].id, "table id " + std::to_string(t.value.entries[i].id));
+          ids.emplace_back(t.value.entries[i].id, can::property_name(t.value.entries[i].property));
     for (const auto& [pid, name] : ids) {
       if (role == can::Role::kMotorPuck && pid == id::kP) {
         // GET P to one puck: a position reply (group 3) or a property reply both name it.

@@ -237,6 +237,9 @@ class BarrettClient {
   bool zeroed_at_start_ = false, defined_position_ = false;
   bool estop_ = false, stopped_ = false, printed_activate_ = false;
   int last_mode_ = -1;
+  bool prev_cycle_not_active_ = false;
+  std::optional<std::size_t> braked_violation_;  // the exchange of a cycle that moved while braked
+  std::string braked_note_;
   int mode_polls_ = 0;
   long cycles_ = 0;
   StopReason stop_ = StopReason::kNone;
