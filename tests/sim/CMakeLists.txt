@@ -87,3 +87,12 @@ add_executable(wam-barrett-client barrett_client_main.cpp barrett_client.cpp)
 target_link_libraries(wam-barrett-client PRIVATE wam::sim)
 target_include_directories(wam-barrett-client PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 wam_warnings(wam-barrett-client)
+
+# Issue 16's compatibility test over the in-memory bus (the whole start-up, run, idle, a second
+# master, zeroing, the E-stop and the safety faults), and over vcan: wam-sim --can and two
+# wam-barrett-client masters in a row, in the VM where the kernel has no vcan (like hil_vcan).
+wam_test(test_barrett_compat LABELS sim can compat SOURCES test_barrett_compat.cpp barrett_client.cpp)
+target_link_libraries(test_barrett_compat PRIVATE wam::sim)
+add_test(NAME barrett_compat_vcan COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_vcan.sh --script ${CMAKE_CURRENT_SOURCE_DIR}/barrett_compat_vcan.sh
+  ${PROJECT_SOURCE_DIR}/scripts/vm-run $<TARGET_FILE:wam-sim> $<TARGET_FILE:wam-barrett-client>)
+set_tests_properties(barrett_compat_vcan PROPERTIES LABELS "sim;can;socketcan;vcan;compat" TIMEOUT 1200 COST 90)

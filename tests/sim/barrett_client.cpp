@@ -119,7 +119,7 @@ std::vector<const Exchange*> BarrettClient::failures() const {
 
 std::string BarrettClient::report(bool fold) const {
   std::ostringstream os;
-  auto line = [&](const Exchange& e, long n) {
+  auto line = [&](const Exchange& e, const std::string& rep) {
     char t[32];
     std::snprintf(t, sizeof t, "%9.4f", e.t_s);
     os << t << "  " << (e.ok ? "ok  " : "FAIL") << "  [" << e.step << "] " << e.what;
@@ -127,16 +127,35 @@ std::string BarrettClient::report(bool fold) const {
     os << "  → expect " << e.expected << "; got ";
     if (e.replies.empty()) os << "nothing";
     for (std::size_t i = 0; i < e.replies.size(); ++i) os << (i ? " " : "") << frame_text(e.replies[i]);
-    if (n > 1) os << "  (×" << n << ", the first shown)";
+    if (!rep.empty()) os << "  " << rep;
     if (!e.note.empty()) os << "  — " << e.note;
     os << "\n";
   };
+  auto same = [&](std::size_t a, std::size_t b) {
+    return ex_[a].ok && ex_[b].ok && ex_[a].step == ex_[b].step && ex_[a].what == ex_[b].what;
+  };
   for (std::size_t i = 0; i < ex_.size();) {
-    std::size_t j = i + 1;
-    if (fold && ex_[i].ok)
-      while (j < ex_.size() && ex_[j].ok && ex_[j].step == ex_[i].step && ex_[j].what == ex_[i].what) ++j;
-    line(ex_[i], static_cast<long>(j - i));
-    i = j;
+    // Fold a block of 1 to 3 exchanges repeated (the loop: GET P, packed torques, a MODE poll).
+    std::size_t best_k = 1, best_reps = 1;
+    if (fold) {
+      for (std::size_t k = 1; k <= 3; ++k) {
+        std::size_t n = 0;
+        while (i + n < ex_.size() && same(i + n % k, i + n)) ++n;
+        const std::size_t reps = n / k;
+        if (reps >= 2 && reps * k > best_reps * best_k) {
+          best_k = k;
+          best_reps = reps;
+        }
+      }
+    }
+    for (std::size_t j = 0; j < best_k; ++j) {
+      std::string rep;
+      if (best_reps > 1)
+        rep = best_k == 1 ? "(×" + std::to_string(best_reps) + ", the first shown)"
+                          : "(block of " + std::to_string(best_k) + " ×" + std::to_string(best_reps) + ", the first shown)";
+      line(ex_[i + j], rep);
+    }
+    i += best_k * best_reps;
   }
   return os.str();
 }
@@ -330,6 +349,7 @@ bool BarrettClient::enumerate() {
     x.role = *role;
     x.vers = *vers;
     x.stat = *st;
+    x.stat_at_enumeration = *st;
     nodes_.push_back(x);
     Exchange& last = ex_.back();
     // Puck::updateStatus throws on a STAT other than 0 (reset) or 2 (ready).

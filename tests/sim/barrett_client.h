@@ -158,7 +158,7 @@ class BarrettClient {
   const std::vector<Exchange>& exchanges() const { return ex_; }
   std::vector<const Exchange*> failures() const;
   bool all_ok() const { return failures().empty(); }
-  // One line per exchange, runs of the same exchange (the loop) folded to one line with ×N.
+  // One line per exchange; a block of up to 3 exchanges repeated (the loop) is shown once, ×N.
   std::string report(bool fold = true) const;
   StopReason stop_reason() const { return stop_; }
   bool estop_seen() const { return estop_; }
@@ -166,7 +166,8 @@ class BarrettClient {
   // What the client learned.
   struct Node {
     int id = 0;
-    std::int32_t role = -1, vers = -1, stat = -1;
+    std::int32_t role = -1, vers = -1, stat = -1;  // as now (after the wake)
+    std::int32_t stat_at_enumeration = -1;
   };
   const std::vector<Node>& nodes() const { return nodes_; }
   const std::array<std::int32_t, 4>& cts() const { return cts_; }

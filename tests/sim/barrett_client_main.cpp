@@ -2,7 +2,8 @@
 // client (barrett_client.h) over a SocketCAN interface, against wam-sim --can or a real WAM.
 // Prints every exchange; exit status 0 only if every exchange of every run passed.
 //   wam-barrett-client --can IFACE [--runs N] [--run-seconds S] [--idle-seconds S]
-//                      [--shift-idle fifo:PATH|host|wait] [--check-tables] [--reply-timeout-ms MS]
+//                      [--shift-activate fifo:PATH|wait] [--shift-idle fifo:PATH|host|wait]
+//                      [--check-tables] [--reply-timeout-ms MS]
 //                      [--enum-window-ms MS] [--gap S] [--full]
 #include <fcntl.h>
 #include <unistd.h>
@@ -67,11 +68,14 @@ int usage(const char* why) {
   std::fprintf(stderr,
                "wam-barrett-client: %s\n"
                "usage: wam-barrett-client --can IFACE [--runs N] [--run-seconds S] [--idle-seconds S]\n"
-               "         [--shift-idle fifo:PATH|host|wait] [--check-tables] [--reply-timeout-ms MS]\n"
+               "         [--shift-activate fifo:PATH|wait] [--shift-idle fifo:PATH|host|wait]\n"
+               "         [--check-tables] [--reply-timeout-ms MS]\n"
                "         [--enum-window-ms MS] [--gap S] [--full]\n"
                "Plays libbarrett's standard program on the bus (enumerate, safety limits, waitForWam, wake,\n"
                "LowLevelWam<4>, the 500 Hz loop, wait for Shift-activate, run, Shift-idle, keep polling), N\n"
-               "times in a row, and checks every answer. --shift-idle: how the arm goes idle after the run:\n"
+               "times in a row, and checks every answer. --shift-activate: fifo:PATH writes 'activate' to\n"
+               "wam-sim's --pendant-fifo as libbarrett asks for it (the operator), wait waits for someone to\n"
+               "press it (wam-sim --pendant auto; the default). --shift-idle: how the arm goes idle after the run:\n"
                "fifo:PATH writes 'idle' to wam-sim's --pendant-fifo (the operator), host sends SET MODE = IDLE\n"
                "to the safety module (SafetyModule::setMode), wait waits for someone to press it (default).\n"
                "Exit status: 0 every exchange passed, 1 one failed, 2 bad usage, 3 the interface cannot be used.\n",
@@ -82,7 +86,7 @@ int usage(const char* why) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string iface, shift_idle = "wait";
+  std::string iface, shift_idle = "wait", shift_activate = "wait";
   int runs = 1;
   double run_s = 1.0, idle_s = 1.0, gap_s = 0.5;
   bool tables = false, full = false;
@@ -112,6 +116,7 @@ int main(int argc, char** argv) {
     else if (a == "--idle-seconds") idle_s = number("--idle-seconds");
     else if (a == "--gap") gap_s = number("--gap");
     else if (a == "--shift-idle") shift_idle = value("--shift-idle");
+    else if (a == "--shift-activate") shift_activate = value("--shift-activate");
     else if (a == "--check-tables") tables = true;
     else if (a == "--full") full = true;
     else if (a == "--reply-timeout-ms") cfg.blocking_timeout_s = number("--reply-timeout-ms") / 1e3;
@@ -123,6 +128,8 @@ int main(int argc, char** argv) {
   if (runs < 1) return usage("--runs must be at least 1");
   if (shift_idle != "host" && shift_idle != "wait" && shift_idle.rfind("fifo:", 0) != 0)
     return usage("--shift-idle takes fifo:PATH, host or wait");
+  if (shift_activate != "wait" && shift_activate.rfind("fifo:", 0) != 0)
+    return usage("--shift-activate takes fifo:PATH or wait");
   CanStatus st{};
   std::string err;
   auto port = wam::sim::SocketCan::open(iface, &st, &err);
@@ -135,7 +142,11 @@ int main(int argc, char** argv) {
   for (int r = 1; r <= runs; ++r) {
     cfg.name = "master " + std::to_string(r);
     wam::compat::BarrettClient c(env, cfg);
-    bool ok = c.start_up(60.0) && c.run(run_s);
+    // The operator presses Shift-activate when libbarrett asks for it (its first MODE poll).
+    const auto activate = [&](int poll) {
+      if (poll == 1 && shift_activate != "wait") write_fifo(shift_activate.substr(5), "activate\n");
+    };
+    bool ok = c.start_up(60.0, activate) && c.run(run_s);
     if (ok) {
       const auto press = [&] {
         if (shift_idle == "host") c.host_set_safety_idle();
