@@ -8,7 +8,11 @@
 #   barrett_compat_vcan.sh WAM_SIM WAM_BARRETT_CLIENT [WORK_DIR]
 # Environment: WAM_VCAN_IFACE (default vcan0); WAM_COMPAT_PENDANT auto (default: wam-sim's
 # operator activates by itself) or fifo (wam-sim --pendant manual; each master writes
-# 'activate' to the FIFO when libbarrett asks for Shift-activate).
+# 'activate' to the FIFO when libbarrett asks for Shift-activate); WAM_COMPAT_TIME realtime or
+# lockstep (wam-sim --time). The default is realtime natively (run_vcan.sh sets
+# WAM_VCAN_IFACE there) and lockstep in the VM, whose one emulated CPU (TCG) cannot run wam-sim
+# and a master in wall time within the pucks' 50 ms torque watchdog: wam-sim stalls for longer,
+# the watchdog trips between two torque frames and wam-sim ends.
 set -u
 sim="$1"
 client="$2"
@@ -21,6 +25,7 @@ say() { echo "barrett_compat_vcan: $*"; }
 bad() { echo "barrett_compat_vcan: FAIL: $*"; fail=1; }
 fifo="$work/pendant"
 pendant="${WAM_COMPAT_PENDANT:-auto}"
+if [ -n "${WAM_VCAN_IFACE:-}" ]; then time_mode="${WAM_COMPAT_TIME:-realtime}"; else time_mode="${WAM_COMPAT_TIME:-lockstep}"; fi
 activate="wait"
 sim_pendant=auto
 if [ "$pendant" = fifo ]; then
@@ -28,7 +33,7 @@ if [ "$pendant" = fifo ]; then
   sim_pendant=manual
 fi
 
-"$sim" --can "$iface" --time realtime --pendant "$sim_pendant" --pendant-fifo "$fifo" --masters 2 --wait 60 \
+"$sim" --can "$iface" --time "$time_mode" --pendant "$sim_pendant" --pendant-fifo "$fifo" --masters 2 --wait 60 \
   --out "$work/sim" >"$work/sim.out" 2>&1 &
 sim_pid=$!
 i=0
@@ -57,5 +62,5 @@ wait $sim_pid
 src=$?
 cat "$work/sim.out"
 [ $src -eq 0 ] || bad "wam-sim --can exit $src, expected 0"
-[ $fail -eq 0 ] && say "all checks passed: two libbarrett-like masters in a row over $iface (pendant: $pendant)"
+[ $fail -eq 0 ] && say "all checks passed: two libbarrett-like masters in a row over $iface (pendant: $pendant, wam-sim --time $time_mode)"
 exit $fail
