@@ -568,7 +568,7 @@ std::vector<FaultClass> fault_classes() {
   FaultClass estop;
   estop.name = "E-stop";
   estop.detail = "the pendant's E-stop through the safety module";
-  estop.not_covered = "not in the campaign yet: the pendant's E-stop is tested on its own (test_bus_master, test_virtual_wam, wam_sim_cli)";
+  estop.not_covered = "not covered by the campaign yet: the pendant's E-stop is tested on its own (test_bus_master, test_virtual_wam, wam_sim_cli)";
   v.push_back(estop);
   return v;
 }
