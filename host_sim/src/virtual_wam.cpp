@@ -234,16 +234,24 @@ std::int32_t VirtualWam::reported_counts(int puck) const {
   return static_cast<std::int32_t>(std::clamp<std::int64_t>(v, INT32_MIN, INT32_MAX));
 }
 
+std::int32_t VirtualWam::mech_counts(int puck) const {
+  // The absolute encoder's count within one motor revolution, in [0, CTS).
+  const std::int32_t cts = pucks_[static_cast<std::size_t>(puck - 1)].cts;
+  return ((true_counts(puck) % cts) + cts) % cts;
+}
+
 void VirtualWam::lose_position(int puck) {
-  // P reads the absolute encoder's count within one motor revolution (MECH) again.
-  Puck& p = pucks_[static_cast<std::size_t>(puck - 1)];
-  const std::int32_t c = true_counts(puck);
-  const std::int32_t mech = ((c % p.cts) + p.cts) % p.cts;
-  p.p_offset = mech - c;
+  // P reads MECH again.
+  pucks_[static_cast<std::size_t>(puck - 1)].p_offset = mech_counts(puck) - true_counts(puck);
 }
 
 void VirtualWam::reset_puck(int puck) {
   if (puck < 1 || puck > kPucks) return;
+  power_up_puck(puck);
+  ++counters_.puck_resets;
+}
+
+void VirtualWam::power_up_puck(int puck) {
   const auto i = static_cast<std::size_t>(puck - 1);
   Puck& p = pucks_[i];
   p = Puck{};  // STAT 0 (monitor), MODE IDLE
@@ -255,7 +263,6 @@ void VirtualWam::reset_puck(int puck) {
   lose_position(puck);
   if (cfg_.safety_module_present) zero_ = false;  // that puck's position is lost: the arm is not zeroed
   host_waiting_ = false;
-  ++counters_.puck_resets;
 }
 
 // ---- the safety module and the pendant -------------------------------------------------------
@@ -288,11 +295,8 @@ void VirtualWam::estop() {
   safety_mode_ = can::SafetyMode::kEStop;
   ++counters_.estops;
   // The motor pucks lose power: power-up state, positions lost, the arm no longer zeroed.
-  const long resets = counters_.puck_resets;
-  for (int p = 1; p <= kPucks; ++p) reset_puck(p);
-  counters_.puck_resets = resets;
+  for (int p = 1; p <= kPucks; ++p) power_up_puck(p);
   zero_ = false;
-  host_waiting_ = false;
   warn_velocity_ = warn_torque_ = SafetyFault::kNone;
 }
 
@@ -688,7 +692,7 @@ void VirtualWam::motor_message(int puck, const Message& m) {
       if (m.is_set) {
         ++counters_.rejected_value;
       } else {
-        reply(node, m.property_id, ((true_counts(puck) % p.cts) + p.cts) % p.cts);
+        reply(node, m.property_id, mech_counts(puck));
       }
       return;
     case Property::kT:

@@ -300,6 +300,8 @@ class VirtualWam {
   void check_heartbeat();
   void check_velocity();
   void lose_position(int puck);  // P reads MECH again (power-up, restart)
+  void power_up_puck(int puck);  // a puck's power-up state (reset_puck counts it; the E-stop does not)
+  std::int32_t mech_counts(int puck) const;
   std::int32_t true_counts(int puck) const;
   bool answer_static(int node_id, can::Role role, std::uint32_t vers, can::Property p, const Message& m);
   void configure_conversion();
