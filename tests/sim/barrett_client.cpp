@@ -704,13 +704,22 @@ bool BarrettClient::loop(const std::string& step, double seconds, double poll_s,
                          const std::function<bool(int)>& done,
                          const std::function<std::array<double, 4>(double)>& extra,
                          const std::function<void(int)>& on_poll) {
+  // A run (until = false) lasts `seconds` of wall time and at least as many cycles as that
+  // time holds at the loop's rate: on a slow host (ASan in an emulated VM, the WAM in
+  // lockstep, where the plant moves one tick per torque frame) a wall-time second may hold only
+  // a few dozen cycles, too few for the arm to move. extra() is given the loop's own time,
+  // cycles run × period, for the same reason.
   const double t0 = env_.now(), end = t0 + seconds;
+  const long min_cycles = until ? 0 : static_cast<long>(std::ceil(seconds / cfg_.period_s - 1e-9));
+  long cycles = 0;
   double next_cycle = t0, next_poll = t0;
   int polls = 0;
   for (;;) {
     if (env_.now() >= next_cycle - 1e-9) {
-      const std::array<double, 4> x = extra ? extra(env_.now() - t0) : std::array<double, 4>{};
+      const std::array<double, 4> x =
+          extra ? extra(static_cast<double>(cycles) * cfg_.period_s) : std::array<double, 4>{};
       if (!cycle(x, step)) return false;
+      ++cycles;
       next_cycle += cfg_.period_s;
       if (next_cycle < env_.now() - cfg_.period_s) next_cycle = env_.now();  // late: no burst to catch up
     }
@@ -730,9 +739,9 @@ bool BarrettClient::loop(const std::string& step, double seconds, double poll_s,
         stop_ = StopReason::kTimeout;
         return false;
       }
-      return true;
+      if (cycles >= min_cycles) return true;
     }
-    const double wake = std::min({next_cycle, next_poll, end});
+    const double wake = cycles >= min_cycles ? std::min({next_cycle, next_poll, end}) : std::min(next_cycle, next_poll);
     const double dt = wake - env_.now();
     if (dt > 0) env_.sleep(dt);
   }

@@ -215,8 +215,9 @@ class BarrettClient {
   std::optional<int> poll_mode(const std::string& step);
   // The loop for `seconds`: cycles every period, MODE every poll_s, done(mode) after each poll.
   // until: waiting for done() to return true (true then; false, kTimeout, at the end); else a
-  // run for the whole time in which done() returning true means a failed check (false). Stops
-  // early with false on E-stop or a failed exchange.
+  // run for the whole time, and at least seconds / period cycles, in which done() returning
+  // true means a failed check (false). extra(t) gets the loop's time, cycles run × period.
+  // Stops early with false on E-stop or a failed exchange.
   bool loop(const std::string& step, double seconds, double poll_s, bool until, const std::function<bool(int)>& done,
             const std::function<std::array<double, 4>(double)>& extra, const std::function<void(int)>& on_poll = {});
   bool check_puck_modes(const std::string& step, int expected);
