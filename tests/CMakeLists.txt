@@ -33,6 +33,31 @@ endfunction()
 if(WAM_BUILD_TESTS)
   wam_test(test_kinematics LABELS core kdl KDL)
   wam_test(test_dynamics LABELS core kdl KDL)
+  # The URDF (issue 15): urdfdom, kdl_parser and tinyxml2 read host_sim/urdf/wam4.urdf as a ROS
+  # user would; scripts/setup installs them (liburdfdom-dev, libkdl-parser-dev, libtinyxml2-dev).
+  find_path(WAM_KDL_PARSER_INCLUDE kdl_parser/kdl_parser.hpp)
+  find_path(WAM_URDFDOM_INCLUDE urdf_parser/urdf_parser.h)
+  find_library(WAM_KDL_PARSER_LIB kdl_parser)
+  find_library(WAM_URDFDOM_LIB urdfdom_model)
+  find_library(WAM_TINYXML2_LIB tinyxml2)
+  if(NOT WAM_KDL_PARSER_INCLUDE OR NOT WAM_URDFDOM_INCLUDE OR NOT WAM_KDL_PARSER_LIB OR NOT WAM_URDFDOM_LIB OR NOT WAM_TINYXML2_LIB)
+    message(FATAL_ERROR "the URDF test needs urdfdom, kdl_parser and tinyxml2 (Debian liburdfdom-dev "
+                        "libkdl-parser-dev libtinyxml2-dev): run scripts/setup")
+  endif()
+  wam_test(test_urdf LABELS core kdl urdf KDL)
+  target_link_libraries(test_urdf PRIVATE wam_urdf ${WAM_KDL_PARSER_LIB} ${WAM_URDFDOM_LIB} ${WAM_TINYXML2_LIB})
+  target_include_directories(test_urdf SYSTEM PRIVATE ${WAM_KDL_PARSER_INCLUDE} ${WAM_URDFDOM_INCLUDE})
+  target_compile_definitions(test_urdf PRIVATE WAM_URDF_FILE="${PROJECT_SOURCE_DIR}/host_sim/urdf/wam4.urdf")
+  # check_urdf (liburdfdom-tools), urdfdom's own checker, on the committed file; missing, it fails.
+  add_test(NAME urdf_check_urdf COMMAND sh -c
+    "command -v check_urdf >/dev/null || { echo 'check_urdf not found: scripts/setup installs liburdfdom-tools'; exit 1; }; out=$(check_urdf \"$1\") || { echo \"$out\"; exit 1; }; echo \"$out\"; echo \"$out\" | grep -q 'Successfully Parsed XML' && echo \"$out\" | grep -q 'child(1):  wam/tool_link'"
+    _ ${PROJECT_SOURCE_DIR}/host_sim/urdf/wam4.urdf)
+  set_tests_properties(urdf_check_urdf PROPERTIES LABELS "kdl;urdf")
+  # wam-urdf's command line: a bad option or prefix is a usage error (2), an unwritable file 1.
+  add_test(NAME urdf_cli COMMAND sh -c
+    "\"$1\" --bogus 2>/dev/null; [ $? -eq 2 ] || exit 1; \"$1\" --prefix /x 2>/dev/null; [ $? -eq 2 ] || exit 1; \"$1\" --out 2>/dev/null; [ $? -eq 2 ] || exit 1; \"$1\" --out /nonexistent/dir/x.urdf 2>/dev/null; [ $? -eq 1 ] || exit 1; \"$1\" --prefix arm | grep -q 'arm/elbow_pitch_joint'"
+    _ $<TARGET_FILE:wam-urdf>)
+  set_tests_properties(urdf_cli PROPERTIES LABELS "urdf;cli")
   wam_test(test_contact LABELS core)
   wam_test(test_pseudo_inverse LABELS core)
   wam_test(test_projectors LABELS core paper)
