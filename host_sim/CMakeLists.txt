@@ -38,10 +38,12 @@ add_library(wam_sim STATIC
   src/puck_properties.cpp
   src/pendant_fifo.cpp
   src/can_server.cpp
+  src/seed_study.cpp
 )
 add_library(wam::sim ALIAS wam_sim)
 # wam::sim carries the other two, so a test links one library for either side of the bus.
-target_link_libraries(wam_sim PUBLIC wam_host_io wam_ctrl)
+find_package(Threads REQUIRED)  # wam-sim --seeds runs seeds on every core
+target_link_libraries(wam_sim PUBLIC wam_host_io wam_ctrl Threads::Threads)
 wam_warnings(wam_sim)
 # Eigen's eigen-solver (cond(H) in the metrics) trips GCC 12's maybe-uninitialized after
 # inlining, a false positive (see tests/CMakeLists.txt).

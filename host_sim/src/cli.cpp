@@ -65,6 +65,13 @@ Run:
   --fixed               run the control core in fixed point (Q9.22), as on the Cortex-M3/M0+
   --gain-scale X        multiply the chosen controller's feedback gains (default 1)
   --seed N              seed of every random source (default 1)
+  --seeds A-B           run every seed from A to B (at most 100000) in parallel, for the
+                        controller or, with --compare, for every controller, and write
+                        seeds.md and seeds.json: per controller and metric the mean, standard
+                        deviation and 95 % confidence interval; against the hybrid law, on how
+                        many seeds it did better and the mean paired difference with its
+                        interval (no log.csv)
+  --jobs N              threads for --seeds (default: one per core; --fixed runs on one)
 
 Contact:
   --contact MODEL       rigid (Eq. 19, default) or compliant (spring-damper)
@@ -164,6 +171,7 @@ bool parse_cli(const std::vector<std::string>& args, CliOptions* o, std::string*
     }
   }
   double duration = -1.0;
+  bool seed_given = false;
   std::string can_only;  // a --can option given without --can
   std::string membus_only, serve_only;  // an option of --membus alone; of any served bus
   for (std::size_t i = 0; i < args.size(); ++i) {
@@ -194,7 +202,7 @@ bool parse_cli(const std::vector<std::string>& args, CliOptions* o, std::string*
                      "--rotor-scale", "--model-rotor-scale", "--payload", "--model-payload", "--elbow-mass",
                      "--model-elbow-mass", "--ft-noise", "--sensor-delay", "--velocity-cutoff", "--out", "--can", "--slcan",
                      "--time", "--wait", "--sequence", "--candump", "--silent-after", "--fault", "--masters",
-                     "--pendant", "--pendant-fifo"},
+                     "--pendant", "--pendant-fifo", "--seeds", "--jobs"},
                     error))
       return false;
     const std::string& v = args[i];
@@ -222,6 +230,15 @@ bool parse_cli(const std::vector<std::string>& args, CliOptions* o, std::string*
       c.gain_scale = d;
     } else if (a == "--seed") {
       if (!to_u64(v, &c.seed)) return bad_value("expected a non-negative integer");
+      seed_given = true;
+    } else if (a == "--seeds") {
+      std::string e;
+      if (!parse_seed_range(v, &o->seeds, &e)) return bad(e);
+      o->seed_study = true;
+    } else if (a == "--jobs") {
+      int j = 0;
+      if (!to_int(v, &j) || j < 1 || j > 1024) return bad_value("expected a number of threads within [1, 1024]");
+      o->jobs = j;
     } else if (a == "--contact") {
       if (v == "rigid") c.plant.contact.kind = ContactKind::kRigid;
       else if (v == "compliant") c.plant.contact.kind = ContactKind::kCompliant;
@@ -334,6 +351,9 @@ bool parse_cli(const std::vector<std::string>& args, CliOptions* o, std::string*
                "controller is the other process's)");
   o->faults.bus.period_s = 1.0 / c.control_rate_hz;  // delay-ticks: control periods
   if (o->membus && o->compare) return bad("--compare runs the simulator's controllers; it does not go with --membus");
+  if (o->seed_study && buses > 0) return bad("--seeds runs the simulator in-process; it does not go with --can, --slcan or --membus");
+  if (o->seed_study && seed_given) return bad("--seed and --seeds exclude each other (one seed, or a range)");
+  if (o->jobs > 0 && !o->seed_study) return bad("option '--jobs' needs --seeds");
   if (c.use_float && c.use_fixed) return bad("--float and --fixed exclude each other (one scalar for the core)");
   if ((!o->can_iface.empty() || !o->slcan.empty()) && o->compare)
     return bad("--compare runs controllers in-process; it does not go with --can or --slcan");

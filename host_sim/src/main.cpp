@@ -10,6 +10,7 @@
 #include <fstream>
 #include <iostream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "wam/sim/bus_recorder.h"
@@ -19,6 +20,7 @@
 #include "wam/sim/fault_plan.h"
 #include "wam/sim/memory_bus.h"
 #include "wam/sim/pendant_fifo.h"
+#include "wam/sim/seed_study.h"
 #include "wam/sim/slcan_port.h"
 #include "wam/sim/socketcan.h"
 
@@ -438,6 +440,35 @@ int run_membus(const CliOptions& o, const fs::path& dir) {
   return done ? 0 : 1;
 }
 
+// ---- --seeds A-B: statistics over seeds (seed_study.h) -------------------------------------
+
+int run_seeds(const CliOptions& o, const fs::path& out, bool progress) {
+  std::vector<ControllerKind> controllers;
+  if (o.compare) controllers.assign(std::begin(kAllControllers), std::end(kAllControllers));  // hybrid first
+  else controllers.push_back(o.sim.controller);
+  const unsigned cores = std::thread::hardware_concurrency();
+  const int jobs = o.jobs > 0 ? o.jobs : static_cast<int>(cores > 0 ? cores : 1);
+  ProgressBar bar(progress, "seeds");
+  SeedStudy study;
+  std::string error;
+  if (!run_seed_study(o.sim, controllers, o.seeds, jobs, [&](double f) { bar.update(f); }, &study, &error)) {
+    std::cerr << "wam-sim: " << error << "\n";
+    return 1;
+  }
+  std::ofstream md(out / "seeds.md"), js(out / "seeds.json");
+  write_seed_study_markdown(md, study);
+  write_seed_study_json(js, study);
+  if (!md || !js) {
+    std::cerr << "wam-sim: cannot write seeds.md and seeds.json in " << out.string() << "\n";
+    return 1;
+  }
+  if (!o.quiet) {
+    write_seed_study_markdown(std::cout, study);
+    std::printf("  wrote %s and %s\n", (out / "seeds.md").string().c_str(), (out / "seeds.json").string().c_str());
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -460,6 +491,7 @@ int main(int argc, char** argv) {
   if (!o.can_iface.empty() || !o.slcan.empty()) return serve_can(o, out);
   if (o.membus) return run_membus(o, out);
   const bool progress = o.progress == 1 || (o.progress == -1 && isatty(STDERR_FILENO) && !o.quiet);
+  if (o.seed_study) return run_seeds(o, out, progress);
 
   if (!o.compare) {
     SimMetrics m;

@@ -10,6 +10,8 @@ target_link_libraries(test_cli PRIVATE wam::sim)
 add_test(NAME wam_sim_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/wam_sim_cli.sh $<TARGET_FILE:wam-sim>
   ${CMAKE_CURRENT_BINARY_DIR}/wam_sim_cli)
 set_tests_properties(wam_sim_cli PROPERTIES LABELS "sim;cli" TIMEOUT 300 COST 7)
+wam_test(test_seed_study LABELS sim cli)
+target_link_libraries(test_seed_study PRIVATE wam::sim)
 wam_test(test_closed_loop LABELS sim paper)
 target_link_libraries(test_closed_loop PRIVATE wam::sim)
 

@@ -12,6 +12,7 @@
 #include "wam/sim/cli_util.h"
 #include "wam/sim/experiment.h"
 #include "wam/sim/fault_plan.h"
+#include "wam/sim/seed_study.h"
 
 namespace wam::sim {
 
@@ -38,6 +39,11 @@ struct CliOptions {
   std::string pendant_fifo;    // --pendant-fifo PATH
   std::string out_dir = "out/wam-sim";
   bool compare = false;
+  // --seeds A-B: every seed of the range (seed_study.h), statistics in seeds.md / seeds.json;
+  // --jobs N threads (0: one per core).
+  bool seed_study = false;
+  SeedRange seeds;
+  int jobs = 0;
   bool write_log = true;
   int progress = -1;  // -1: when stderr is a terminal; 0 off; 1 on
   bool quiet = false;
