@@ -53,6 +53,15 @@ if(WAM_BUILD_TESTS)
     "command -v check_urdf >/dev/null || { echo 'check_urdf not found: scripts/setup installs liburdfdom-tools'; exit 1; }; out=$(check_urdf \"$1\") || { echo \"$out\"; exit 1; }; echo \"$out\"; echo \"$out\" | grep -q 'Successfully Parsed XML' && echo \"$out\" | grep -q 'child(1):  wam/tool_link'"
     _ ${PROJECT_SOURCE_DIR}/host_sim/urdf/wam4.urdf)
   set_tests_properties(urdf_check_urdf PROPERTIES LABELS "kdl;urdf")
+  # scripts/report (issue 15): a short report (2 seeds) from this build, and the README's copies
+  # of the committed RESULTS.md's tables (scripts/lib/check_readme.py).
+  add_test(NAME report_smoke COMMAND bash -c
+    "set -e; rm -rf \"$2\"; \"$1/scripts/report\" --build-dir \"$3\" --seeds 1-2 --runs \"$2/runs\" --out \"$2/RESULTS.md\"; grep -q 'hybrid lower on' \"$2/RESULTS.md\"; grep -q 'seeds 1-2 (n = 2 per controller)' \"$2/RESULTS.md\"; grep -q 'J vs the core' \"$2/RESULTS.md\"; test \"$(grep -c '^| \\*\\*' \"$2/RESULTS.md\")\" -eq 4; \"$1/scripts/report\" --parts nope >/dev/null 2>&1 && exit 1; \"$1/scripts/report\" --seeds 5 >/dev/null 2>&1 && exit 1; exit 0"
+    _ ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/report_smoke ${CMAKE_BINARY_DIR})
+  set_tests_properties(report_smoke PROPERTIES LABELS "sim;cli;report" TIMEOUT 600 COST 20)
+  add_test(NAME readme_quotes_results COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/lib/check_readme.py
+    ${PROJECT_SOURCE_DIR}/README.md ${PROJECT_SOURCE_DIR}/RESULTS.md)
+  set_tests_properties(readme_quotes_results PROPERTIES LABELS "report")
   # wam-urdf's command line: a bad option or prefix is a usage error (2), an unwritable file 1.
   add_test(NAME urdf_cli COMMAND sh -c
     "\"$1\" --bogus 2>/dev/null; [ $? -eq 2 ] || exit 1; \"$1\" --prefix /x 2>/dev/null; [ $? -eq 2 ] || exit 1; \"$1\" --out 2>/dev/null; [ $? -eq 2 ] || exit 1; \"$1\" --out /nonexistent/dir/x.urdf 2>/dev/null; [ $? -eq 1 ] || exit 1; \"$1\" --prefix arm | grep -q 'arm/elbow_pitch_joint'"

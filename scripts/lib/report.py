@@ -1,0 +1,156 @@
+#!/usr/bin/env python3
+"""Renders RESULTS.md from the runs scripts/report made (standard library only).
+
+  report.py --runs DIR --parts sim,seeds,urdf --seeds A-B --out FILE
+"""
+import argparse
+import datetime
+import json
+import math
+import os
+import re
+import subprocess
+import sys
+
+SCENARIOS = [
+    ("paper", "drive noise"),
+    ("disturbed", "+ ripple 1 N·m, Coulomb (1.5, 1.5, 1, 0.5) N·m, viscous"),
+    ("payload", "disturbed + 3 kg at the tool (modelled)"),
+    ("direct-drive", "disturbed, no rotor inertia"),
+]
+CONTROLLERS = [
+    ("hybrid", "hybrid (Eq. 37)"),
+    ("fisher", "fisher (Eq. 48)"),
+    ("raibert-craig", "raibert-craig"),
+    ("opspace", "opspace (Khatib)"),
+    ("open-loop", "open-loop (Eq. 32)"),
+]
+
+
+def sig3(x):
+    """Three significant digits, as the README prints them (7.00, 30.5, 466, 0.0721)."""
+    if x is None or not math.isfinite(x):
+        return "nan"
+    a = abs(x)
+    if a >= 100 or a == 0:
+        return "%.0f" % x
+    if a >= 10:
+        return "%.1f" % x
+    if a >= 1:
+        return "%.2f" % x
+    if a >= 1e-3:
+        return "%.*f" % (2 - math.floor(math.log10(a)), x)
+    return "%.2e" % x
+
+
+def fail(msg):
+    print("scripts/report: " + msg, file=sys.stderr)
+    sys.exit(1)
+
+
+def load(path):
+    try:
+        with open(path, encoding="utf-8") as f:
+            return json.load(f)
+    except (OSError, ValueError) as e:
+        fail("cannot read %s: %s" % (path, e))
+
+
+def sim_part(runs):
+    lines = [
+        "## Every controller, same plant, seed 1 (`wam-sim --compare --scenario S`)",
+        "",
+        "Joint RMS errors in mrad (joints 1 / 2 / 3 / 4), force RMS in N, tip RMS in the plane in mm.",
+        "",
+        "| scenario | " + " | ".join(name for _, name in CONTROLLERS) + " |",
+        "|---|" + "---|" * len(CONTROLLERS),
+    ]
+    for s, what in SCENARIOS:
+        cells = []
+        cond = None
+        for i, (c, _) in enumerate(CONTROLLERS):
+            j = load(os.path.join(runs, "compare-" + s, c, "summary.json"))
+            if j.get("aborted"):
+                cells.append("aborted: " + j.get("abort_reason", ""))
+                continue
+            q = " / ".join(sig3(1e3 * v) for v in j["joint_rms_error_rad"])
+            f = sig3(j["force_rms_error_n"])
+            tip = sig3(1e3 * j["tip_rms_error_m"])
+            cells.append(("q %s, f %s, tip %s" if i == 0 else "%s, %s, %s") % (q, f, tip))
+            if c == "hybrid":
+                cond = j["max_cond_h"]
+        lines.append("| **%s**: %s (cond(H) %s) | %s |" % (s, what, sig3(cond), " | ".join(cells)))
+    return lines
+
+
+def seeds_part(runs, seeds):
+    lines = ["## Over seeds %s (`wam-sim --seeds %s --compare --scenario S`)" % (seeds, seeds), ""]
+    headline = []
+    for s, what in SCENARIOS:
+        path = os.path.join(runs, "seeds-" + s)
+        with open(os.path.join(path, "seeds.md"), encoding="utf-8") as f:
+            md = f.read().rstrip("\n")
+        j = load(os.path.join(path, "seeds.json"))
+        lines += ["### %s: %s" % (s, what), "", md, ""]
+        p = j["paired_vs_hybrid"]["opspace"]["force_rms_error_n"]
+        h = j["controllers"]["hybrid"]["metrics"]["force_rms_error_n"]
+        o = j["controllers"]["opspace"]["metrics"]["force_rms_error_n"]
+        headline.append(
+            "- %s: force RMS hybrid %s N, opspace %s N; hybrid lower on %d of %d seeds, opspace − hybrid %s N [%s, %s]"
+            % (s, sig3(h["mean"]), sig3(o["mean"]), p["first_better"], p["n"], sig3(p["diff"]["mean"]),
+               sig3(p["diff"]["ci95"][0]), sig3(p["diff"]["ci95"][1])))
+    return ["## Headline: the hybrid law against the operational-space scheme, seeds " + seeds, ""] + headline + [""] + lines
+
+
+def urdf_part(runs):
+    lines = ["## The URDF against the core (`ctest -L urdf`, tests/test_urdf.cpp)", "",
+             "| quantity | largest error (relative to max(1, |value|)) |", "|---|---|"]
+    with open(os.path.join(runs, "urdf.txt"), encoding="utf-8") as f:
+        for m in re.finditer(r"\[ max err \] (.*): (\S+)", f.read()):
+            lines.append("| %s | %s |" % (m.group(1), m.group(2)))
+    return lines
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--runs", required=True)
+    ap.add_argument("--parts", required=True)
+    ap.add_argument("--seeds", required=True)
+    ap.add_argument("--out", required=True)
+    a = ap.parse_args()
+    parts = a.parts.split(",")
+    try:
+        rev = subprocess.run(["git", "describe", "--always", "--dirty"], capture_output=True, text=True,
+                             check=True).stdout.strip()
+    except (OSError, subprocess.CalledProcessError):
+        rev = "unknown"
+    times = {}
+    tpath = os.path.join(a.runs, "timing.tsv")
+    if os.path.exists(tpath):
+        with open(tpath, encoding="utf-8") as f:
+            for line in f:
+                k, v = line.rstrip("\n").split("\t")
+                times[k] = float(v)
+    out = [
+        "# Results",
+        "",
+        "Generated by `scripts/report --parts %s --seeds %s` on %s from commit `%s`, %d cores. Do not edit: "
+        "rerun the script. The README quotes these figures." % (a.parts, a.seeds, datetime.date.today().isoformat(),
+                                                                rev, os.cpu_count() or 1),
+        "",
+        "Run time of each part: " + ", ".join("%s %.0f s" % (k, v) for k, v in times.items()) + ".",
+        "",
+    ]
+    for p in parts:
+        if p == "sim":
+            out += sim_part(a.runs) + [""]
+        elif p == "seeds":
+            out += seeds_part(a.runs, a.seeds)
+        elif p == "urdf":
+            out += urdf_part(a.runs) + [""]
+    with open(a.out, "w", encoding="utf-8") as f:
+        f.write("\n".join(out).rstrip("\n") + "\n")
+
+
+if __name__ == "__main__":
+    main()
