@@ -6,7 +6,7 @@
 #   wam_host_io   the host's buses and tools: SocketCAN, SLCAN (serial adapters, the PIL link),
 #                 the in-memory bus, the bus recorder (candump log), command-line helpers
 #   wam_ctrl      wam-ctrl's shell around the firmware's ContactApp (host tick source, clock,
-#                 console, ctrl.csv, summary.json), and its bus tools (find, identify, read, write)
+#                 console, ctrl.csv, summary.json), and its bus tools (probe, get, set)
 #   wam_sim       the simulated WAM: plant, sensors, planner, controllers, experiment, virtual
 #                 pucks and their CAN server, wam-sim's command line
 add_library(wam_host_io STATIC
@@ -21,7 +21,7 @@ target_include_directories(wam_host_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/includ
 target_link_libraries(wam_host_io PUBLIC wam::core)
 wam_warnings(wam_host_io)
 
-add_library(wam_ctrl STATIC src/ctrl_app.cpp src/bus_tools.cpp)
+add_library(wam_ctrl STATIC src/ctrl_app.cpp src/bus_tools.cpp src/bus_tool_cli.cpp)
 target_link_libraries(wam_ctrl PUBLIC wam_host_io)
 wam_warnings(wam_ctrl)
 

@@ -19,6 +19,11 @@ namespace wam::sim {
 
 std::string ctrl_usage() {
   return R"(Usage: wam-ctrl --can IFACE [options]
+       wam-ctrl probe (--can IFACE | --slcan SPEC) [--json]      list the nodes that answer (GETs only)
+       wam-ctrl get NODE PROP (--can IFACE | --slcan SPEC)       read one property by name
+       wam-ctrl set NODE PROP VALUE (--can IFACE | --slcan SPEC) write one, read it back; a write
+                                 that could move the arm is refused without --force
+       (the bus tools; each has its own help and exit statuses: wam-ctrl probe --help)
 
 The WAM's bus master, the firmware application (the board's, built for the host): starts up
 the arm on the CAN interface IFACE (enumerate, wake, read VERS/CTS/IPNM/PIDX; the pucks stay

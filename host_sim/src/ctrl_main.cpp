@@ -1,4 +1,5 @@
-// wam-ctrl: the firmware's bus master on the host's SocketCAN (see `wam-ctrl --help`).
+// wam-ctrl: the firmware's bus master on the host's SocketCAN (see `wam-ctrl --help`), and its
+// bus tools (`wam-ctrl probe|get|set`, bus_tool_cli.h).
 #include <signal.h>
 
 #include <atomic>
@@ -10,6 +11,7 @@
 #include <vector>
 
 #include "wam/sim/bus_recorder.h"
+#include "wam/sim/bus_tool_cli.h"
 #include "wam/sim/cli_util.h"
 #include "wam/sim/ctrl_app.h"
 #include "wam/sim/replay.h"
@@ -24,10 +26,49 @@ namespace {
 std::atomic<bool> g_stop{false};
 extern "C" void on_signal(int) { g_stop = true; }
 
+// The bus of --can IFACE or --slcan SPEC (an adapter is set to 1 Mbit/s; unix: and listen: are
+// the other end of a tunnel). nullptr with *error when it cannot be opened.
+struct HostBus {
+  std::unique_ptr<SocketCan> sock;
+  std::unique_ptr<SlcanPort> line;
+  wam::can::CanTransport* open(const std::string& iface, const std::string& slcan, std::string* error) {
+    wam::can::CanStatus st = wam::can::CanStatus::kOk;
+    if (slcan.empty()) {
+      sock = SocketCan::open(iface, &st, error);
+      return sock.get();
+    }
+    line = SlcanPort::open(slcan, 115200, slcan.rfind("unix:", 0) != 0 && slcan.rfind("listen:", 0) != 0, &st, error);
+    return line.get();
+  }
+};
+
+int bus_tool_main(const std::vector<std::string>& args) {
+  BusToolOptions o;
+  std::string error;
+  const int rc = parse_bus_tool_cli(args, &o, &error);
+  if (rc != bus_tool_exit::kOk) {
+    std::cerr << "wam-ctrl " << args[0] << ": " << error << "\nTry 'wam-ctrl " << args[0] << " --help'.\n";
+    return rc;
+  }
+  if (o.help) {
+    std::cout << bus_tool_usage(o.command);
+    return 0;
+  }
+  HostBus hb;
+  wam::can::CanTransport* port = hb.open(o.iface, o.slcan, &error);
+  if (!port) {
+    std::cerr << "wam-ctrl: " << error << "\n";
+    return bus_tool_exit::kInterface;
+  }
+  MonotonicClock clock;
+  return run_bus_tool(o, *port, clock, std::cout, std::cerr);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   const std::vector<std::string> args(argv + 1, argv + argc);
+  if (is_bus_tool(args)) return bus_tool_main(args);
   CtrlOptions o;
   std::string error;
   if (!parse_ctrl_cli(args, &o, &error)) {
@@ -60,28 +101,24 @@ int main(int argc, char** argv) {
     }
   }
 
-  wam::can::CanStatus st = wam::can::CanStatus::kOk;
-  std::unique_ptr<SocketCan> sock;
-  std::unique_ptr<SlcanPort> line;
+  HostBus hb;
   std::unique_ptr<ReplayTransport> replay;
+  wam::can::CanTransport* opened = nullptr;
   if (!o.replay.empty()) {
     replay = ReplayTransport::open(o.replay, &error);
     if (!replay) {
       std::cerr << "wam-ctrl: " << error << "\n";
       return 2;
     }
-  } else if (o.slcan.empty()) {
-    sock = SocketCan::open(o.iface, &st, &error);
+    opened = replay.get();
   } else {
-    line = SlcanPort::open(o.slcan, 115200, o.slcan.rfind("unix:", 0) != 0 && o.slcan.rfind("listen:", 0) != 0, &st, &error);
+    opened = hb.open(o.iface, o.slcan, &error);
   }
-  if (!sock && !line && !replay) {
+  if (!opened) {
     std::cerr << "wam-ctrl: " << error << "\n";
     return 3;
   }
-  wam::can::CanTransport& port = replay ? static_cast<wam::can::CanTransport&>(*replay)
-                                 : sock ? static_cast<wam::can::CanTransport&>(*sock)
-                                        : *line;
+  wam::can::CanTransport& port = *opened;
   BusRecorder bus(port, o.iface);
   if (o.write_candump) bus.log_to(&dump);
 
