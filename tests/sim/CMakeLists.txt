@@ -98,9 +98,13 @@ add_test(NAME barrett_compat_vcan COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_vcan.s
 set_tests_properties(barrett_compat_vcan PROPERTIES LABELS "sim;can;socketcan;vcan;compat" TIMEOUT 1200 COST 90)
 
 # wam-ctrl's bus tools (probe, get, set; issue 15, point 3): against the virtual WAM over the
-# in-memory bus; the executable's exit statuses, and its tools over an SLCAN line to wam-sim.
+# in-memory bus; the executable's exit statuses, and its tools over an SLCAN line to wam-sim;
+# and over vcan (in the VM where the kernel has none, like hil_vcan).
 wam_test(test_bus_tools LABELS sim can cli)
 target_link_libraries(test_bus_tools PRIVATE wam::sim)
 add_test(NAME bus_tools_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bus_tools_cli.sh $<TARGET_FILE:wam-sim> $<TARGET_FILE:wam-ctrl>
   ${CMAKE_CURRENT_BINARY_DIR}/bus_tools_cli)
 set_tests_properties(bus_tools_cli PROPERTIES LABELS "sim;can;slcan;cli" TIMEOUT 300 COST 10)
+add_test(NAME bus_tools_vcan COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_vcan.sh --script ${CMAKE_CURRENT_SOURCE_DIR}/bus_tools_vcan.sh
+  ${PROJECT_SOURCE_DIR}/scripts/vm-run $<TARGET_FILE:wam-sim> $<TARGET_FILE:wam-ctrl>)
+set_tests_properties(bus_tools_vcan PROPERTIES LABELS "sim;can;socketcan;vcan;cli" TIMEOUT 1200 COST 60)
