@@ -58,6 +58,8 @@ has no-slcan-peer "absent.sock"
 
 # session NAME STATUS ARGS...: wam-ctrl ARGS --slcan to a fresh wam-sim, which is then stopped
 # (SIGTERM: a clean end, exit 0; the tools never drive the arm, so no --masters count ends it).
+# wam-sim builds its WAM only once the master has connected (a tenth of a second or more on a
+# loaded machine): the first reply window must be longer than that.
 session() {
   local name="$1" want="$2"
   shift 2
@@ -66,7 +68,7 @@ session() {
   local pid=$! i=0
   while [[ ! -S $sock ]] && [[ $i -lt 300 ]]; do sleep 0.1; i=$((i + 1)); done
   [[ -S $sock ]] || bad "$name: wam-sim did not create $sock"
-  expect "$want" "$name" -- "$ctrl" "$@" --slcan "unix:$sock"
+  expect "$want" "$name" -- "$ctrl" "$@" --slcan "unix:$sock" --timeout-ms 1500
   # It takes SIGTERM as the end of a run once it serves (its handler is set by then).
   i=0
   while ! grep -q "serving the WAM" "$w/$name-sim.out" && [[ $i -lt 300 ]]; do sleep 0.1; i=$((i + 1)); done
@@ -77,7 +79,7 @@ session() {
 }
 session probe 0 probe
 cat "$w/probe.out"
-has probe "6 nodes answered GET STAT within 50 ms (GETs only)"
+has probe "6 nodes answered GET STAT within 1500 ms (GETs only)"
 has probe "  10  safety          200  2 ready    1 idle     safety VERS >= 61  VL1 7372  VL2 8192  TL1 7372  TL2 8191  ZERO 1"
 session probe-json 0 probe --json
 python3 -m json.tool "$w/probe-json.out" >/dev/null || bad "probe --json is not JSON: $(cat "$w/probe-json.out")"
@@ -89,7 +91,7 @@ has unknown "node 1 (motor, VERS 200, STAT 0 monitor) has no property 'MODE' in 
 session refused 7 set safety MODE 2
 has refused "refused: SET MODE = 2 to node 10"
 has refused "--force"
-session silent 4 get 7 STAT --timeout-ms 20
+session silent 4 get 7 STAT
 has silent "node 7 did not answer GET STAT"
 [[ $fail -eq 0 ]] && echo "bus_tools_cli: every exit status as documented"
 exit $fail
