@@ -643,8 +643,8 @@ void VirtualWam::motor_message(int puck, const Message& m) {
     if (was_stat != kStatMonitor && p.stat == kStatMonitor) set_motor_mode(puck, 0);  // reset
     return;
   }
-  if (p.stat != kStatReady) {  // monitor mode: VERS, ROLE, STAT only
-    ++counters_.unknown_property;
+  if (p.stat != kStatReady) {  // monitor mode: its own 11-entry table
+    monitor_message(puck, Role::kMotorPuck, cfg_.motor_vers, m);
     return;
   }
   const can::Result<Property> prop = can::property_from_id(m.property_id, Role::kMotorPuck, cfg_.motor_vers);
@@ -713,6 +713,13 @@ void VirtualWam::motor_message(int puck, const Message& m) {
   }
 }
 
+void VirtualWam::monitor_message(int node_id, Role role, std::uint32_t vers, const Message& m) {
+  // VERS, ROLE and STAT went through common_message; the rest of the monitor-mode table (SN, ID,
+  // ERROR, ADDR, VALUE, LOCK, SAVE, LOAD) by its own ids, with the values of puck_properties.h.
+  const can::Result<Property> prop = can::find_property(can::monitor_property_table(), m.property_id);
+  if (!prop.ok() || !answer_static(node_id, role, vers, prop.value, m)) ++counters_.unknown_property;
+}
+
 bool VirtualWam::answer_static(int node_id, Role role, std::uint32_t vers, Property p, const Message& m) {
   const PuckIdentity who{role, vers, node_id};
   const std::optional<std::int32_t> v = static_property_value(who, p);
@@ -734,7 +741,7 @@ void VirtualWam::ft_message(const Message& m) {
                      static_cast<std::int32_t>(Role::kForceTorque), m))
     return;
   if (ft_stat_ != kStatReady) {
-    ++counters_.unknown_property;
+    monitor_message(node, Role::kForceTorque, cfg_.ft_vers, m);
     return;
   }
   const can::Result<Property> prop = can::property_from_id(m.property_id, Role::kForceTorque, cfg_.ft_vers);
@@ -790,8 +797,8 @@ void VirtualWam::safety_message(const Message& m) {
   if (common_message(node, safety_stat_, static_cast<std::int32_t>(cfg_.safety_vers),
                      static_cast<std::int32_t>(Role::kSafetyModule), m))
     return;
-  if (safety_stat_ != kStatReady) {  // put to sleep by a host (SET STAT = 0): VERS, ROLE, STAT only
-    ++counters_.unknown_property;
+  if (safety_stat_ != kStatReady) {  // put to sleep by a host (SET STAT = 0): the monitor-mode table
+    monitor_message(node, Role::kSafetyModule, cfg_.safety_vers, m);
     return;
   }
   const can::Result<Property> prop = can::property_from_id(m.property_id, Role::kSafetyModule, cfg_.safety_vers);

@@ -15,6 +15,7 @@
 #include "wam/core/kinematics.h"
 #include "wam/sim/memory_bus.h"
 #include "wam/sim/plant.h"
+#include "wam/sim/puck_properties.h"
 #include "wam/sim/virtual_wam.h"
 #include "can_frames.h"
 
@@ -135,9 +136,22 @@ TEST(VirtualWamEnumeration, ExactlyTheWamNodesAnswerInMonitorModeThenWake) {
   }
   EXPECT_EQ(senders, (std::set<int>{1, 2, 3, 4, 8, 10}));
 
-  // Monitor mode: VERS, ROLE and STAT only.
+  // Monitor mode: the monitor-mode table, by its own ids (puck_ids.h tables::kMonitor): VERS,
+  // ROLE, STAT, and SN, ID, ERROR, ADDR, VALUE, LOCK with puck_properties.h's values; id 8 is
+  // LOCK there, not MODE.
   EXPECT_EQ(rig.get_value(1, kVers), 200);
   EXPECT_EQ(rig.get_value(1, kRole), 0);
+  const can::PropertyTable mon = can::monitor_property_table();
+  for (int n : {1, 8}) {
+    const auto role = n == 8 ? can::Role::kForceTorque : can::Role::kMotorPuck;
+    const PuckIdentity who{role, n == 8 ? rig.wam.config().ft_vers : rig.wam.config().motor_vers, n};
+    for (can::Property p : {can::Property::kSn, can::Property::kId, can::Property::kError, can::Property::kLock}) {
+      const std::uint8_t id = can::find_id(mon, p).value;
+      EXPECT_EQ(rig.get_value(static_cast<std::uint8_t>(n), id), *static_property_value(who, p))
+          << "node " << n << " " << can::property_name(p);
+    }
+  }
+  EXPECT_EQ(can::find_id(mon, can::Property::kLock).value, 8);
   const long unknown0 = rig.wam.counters().unknown_property;
   EXPECT_TRUE(rig.exchange(get(1, kCts)).empty());
   EXPECT_TRUE(rig.exchange(get(8, kFt)).empty());
@@ -475,7 +489,10 @@ TEST(VirtualWamFaults, APuckThatResetsIsBackInItsPowerUpState) {
   for (const CanFrame& f : replies) EXPECT_NE(can::decode_id(f.id).sender, 3);
   EXPECT_EQ(rig.get_value(3, kStat), 0);
   EXPECT_EQ(rig.get_value(3, kVers), 200);
-  EXPECT_TRUE(rig.exchange(get(3, kMode)).empty());  // monitor mode: not in its table
+  EXPECT_TRUE(rig.exchange(get(3, kCts)).empty());  // monitor mode: CTS is not in its table
+  // and id 8 is LOCK there, not MODE.
+  EXPECT_EQ(rig.get_value(3, kMode),
+            *static_property_value({can::Role::kMotorPuck, rig.wam.config().motor_vers, 3}, can::Property::kLock));
   rig.exchange(torques({100, 200, 300, 400}));
   EXPECT_EQ(rig.wam.held_units()[2], 0);  // ignored
   // A new start-up brings it back with its configured values.

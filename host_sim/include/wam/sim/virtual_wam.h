@@ -2,12 +2,12 @@
 // safety module (10), answering on one CanTransport as spec sheet §4 says, and driving a Plant.
 //
 // What a host sees (spec §4):
-//  - The motor pucks and the F/T sensor start in STAT 0 (reset/monitor) and answer only VERS
-//    (0), ROLE (1) and STAT (5) there; SET STAT = 2 wakes them (STAT 2, ready), then they answer
-//    their full table. The safety module is awake (STAT 2) from power-up, as a real one is
-//    (libbarrett never wakes node 10).
-//    (The codec's tables::kMonitor lists VERS, STAT and LOAD; ROLE 1 is answered too, as a
-//    monitor-mode puck does, so that enumeration can identify nodes. LOAD is not modelled.)
+//  - The motor pucks and the F/T sensor start in STAT 0 (reset/monitor) and answer the
+//    monitor-mode table there (puck_ids.h tables::kMonitor, 11 entries: VERS 0, ROLE 1, SN, ID,
+//    ERROR, STAT 5, ADDR, VALUE, LOCK 8, SAVE, LOAD; the values not simulated from
+//    puck_properties.h); SET STAT = 2 wakes them (STAT 2, ready), then they answer their full
+//    table. The safety module is awake (STAT 2) from power-up, as a real one is (libbarrett
+//    never wakes node 10).
 //  - Addressing: a frame to node n reaches only node n; group 0x404 (all WAM pucks) reaches
 //    pucks 1–4; group 0x400 (whole bus) every node but the safety module; group 0x401 carries
 //    the packed torques (a non-packed message to it reaches pucks 1–4). Only frames from the
@@ -31,7 +31,7 @@
 //    came for `watchdog_timeout_s` of simulated time, every puck drops to 0 torque and MODE
 //    IDLE and the fault is latched (faults(); clear_faults() clears the latch only).
 //  - A puck that resets (reset_puck(), a fault to inject: a brown-out or the puck's own
-//    watchdog) is back in its power-up state: STAT 0 (monitor mode: VERS, ROLE and STAT only,
+//    watchdog) is back in its power-up state: STAT 0 (monitor mode: its 11-entry table only,
 //    so no position replies), MODE IDLE, no torque held (so the arm brakes), CTS, IPNM and PIDX
 //    as configured. Only SET STAT = 2 and a new set-up bring it back, as after power-up.
 //
@@ -304,6 +304,7 @@ class VirtualWam {
   std::int32_t mech_counts(int puck) const;
   std::int32_t true_counts(int puck) const;
   bool answer_static(int node_id, can::Role role, std::uint32_t vers, can::Property p, const Message& m);
+  void monitor_message(int node_id, can::Role role, std::uint32_t vers, const Message& m);
   void configure_conversion();
 
   void send(const can::CanFrame& f);
