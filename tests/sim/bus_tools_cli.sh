@@ -68,7 +68,10 @@ session() {
   local pid=$! i=0
   while [[ ! -S $sock ]] && [[ $i -lt 300 ]]; do sleep 0.1; i=$((i + 1)); done
   [[ -S $sock ]] || bad "$name: wam-sim did not create $sock"
-  expect "$want" "$name" -- "$ctrl" "$@" --slcan "unix:$sock" --timeout-ms 1500
+  # wam-sim builds its WAM only once the tool has connected, which under ASan on a loaded
+  # machine took more than 1.5 s (CI): a 10 s window, which costs only probe (it waits the
+  # window out for the absent ids) and the silent node.
+  expect "$want" "$name" -- "$ctrl" "$@" --slcan "unix:$sock" --timeout-ms 10000
   # It takes SIGTERM as the end of a run once it serves (its handler is set by then).
   i=0
   while ! grep -q "serving the WAM" "$w/$name-sim.out" && [[ $i -lt 300 ]]; do sleep 0.1; i=$((i + 1)); done
@@ -79,7 +82,7 @@ session() {
 }
 session probe 0 probe
 cat "$w/probe.out"
-has probe "6 nodes answered GET STAT within 1500 ms (GETs only)"
+has probe "6 nodes answered GET STAT within 10000 ms (GETs only)"
 has probe "  10  safety          200  2 ready    1 idle     safety VERS >= 61  VL1 7372  VL2 8192  TL1 7372  TL2 8191  ZERO 1"
 session probe-json 0 probe --json
 python3 -m json.tool "$w/probe-json.out" >/dev/null || bad "probe --json is not JSON: $(cat "$w/probe-json.out")"
