@@ -54,11 +54,15 @@ if(WAM_BUILD_TESTS)
     _ ${PROJECT_SOURCE_DIR}/host_sim/urdf/wam4.urdf)
   set_tests_properties(urdf_check_urdf PROPERTIES LABELS "kdl;urdf")
   # scripts/report (issue 15): a short report (2 seeds) from this build, and the README's copies
-  # of the committed RESULTS.md's tables (scripts/lib/check_readme.py).
+  # of the committed RESULTS.md's tables (scripts/lib/check_readme.py). The report is a script
+  # around wam-sim: not in the sanitizer build (its 60 runs took over 600 s there; the seed
+  # study's code runs under the sanitizers in test_seed_study).
+  if(NOT WAM_SANITIZED)
   add_test(NAME report_smoke COMMAND bash -c
     "set -e; rm -rf \"$2\"; \"$1/scripts/report\" --build-dir \"$3\" --seeds 1-2 --runs \"$2/runs\" --out \"$2/RESULTS.md\"; grep -q 'hybrid lower on' \"$2/RESULTS.md\"; grep -q 'seeds 1-2 (n = 2 per controller)' \"$2/RESULTS.md\"; grep -q 'J vs the core' \"$2/RESULTS.md\"; test \"$(grep -c '^| \\*\\*' \"$2/RESULTS.md\")\" -eq 4; \"$1/scripts/report\" --parts nope >/dev/null 2>&1 && exit 1; \"$1/scripts/report\" --seeds 5 >/dev/null 2>&1 && exit 1; exit 0"
     _ ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/report_smoke ${CMAKE_BINARY_DIR})
   set_tests_properties(report_smoke PROPERTIES LABELS "sim;cli;report" TIMEOUT 600 COST 20)
+  endif()
   add_test(NAME readme_quotes_results COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/lib/check_readme.py
     ${PROJECT_SOURCE_DIR}/README.md ${PROJECT_SOURCE_DIR}/RESULTS.md)
   set_tests_properties(readme_quotes_results PROPERTIES LABELS "report")
