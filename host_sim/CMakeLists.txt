@@ -70,3 +70,6 @@ wam_warnings(wam_urdf)
 add_executable(wam-urdf src/urdf_main.cpp)
 target_link_libraries(wam-urdf PRIVATE wam_urdf)
 wam_warnings(wam-urdf)
+
+# The Python package (import wam): python/CMakeLists.txt.
+add_subdirectory(python)

@@ -93,6 +93,7 @@ if(WAM_BUILD_TESTS)
   add_subdirectory(sim)
   add_subdirectory(can)
   add_subdirectory(contract)
+  add_subdirectory(python)  # the package import wam (host_sim/python/), with pytest
 
   # The core installs and exports: this build's core, installed as the README says, is found by
   # a separate CMake project with find_package(wam) and links as wam::core.
