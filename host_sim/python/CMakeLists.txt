@@ -1,5 +1,6 @@
 # The Python package `import wam` (pybind11): the core's FK, J, J̇q̇, H, C, g, the plane
-# contact's projectors and the controller's tick; wam-sim in-process (wam.sim.run). Built into ${PROJECT_BINARY_DIR}/python, importable
+# contact's projectors and the controller's tick; wam-sim in-process (wam.sim.run); the puck
+# protocol's codec and units (wam.can). Built into ${PROJECT_BINARY_DIR}/python, importable
 # from there: PYTHONPATH=build/release/python python3 -c "import wam".
 #
 # Host builds only (host_sim/ is not added in cross builds). Not in a sanitizer build (the asan
@@ -47,7 +48,7 @@ message(STATUS "Python package (import wam): pybind11 ${pybind11_VERSION}, ${Pyt
 
 # The extension wam._wam. NO_EXTRAS: no LTO and no strip (the libraries it links are built
 # without LTO; a stripped module gives no backtrace).
-pybind11_add_module(wam_python MODULE NO_EXTRAS wam_module.cpp bind_core.cpp bind_sim.cpp)
+pybind11_add_module(wam_python MODULE NO_EXTRAS wam_module.cpp bind_core.cpp bind_sim.cpp bind_can.cpp)
 set_target_properties(wam_python PROPERTIES
   OUTPUT_NAME _wam
   LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python/wam)
@@ -57,7 +58,7 @@ wam_warnings(wam_python)
 set_target_properties(wam_core wam_host_io wam_ctrl wam_sim PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # The pure-Python part, copied next to the extension on every build.
-set(_wam_py_files __init__.py sim.py)
+set(_wam_py_files __init__.py sim.py can.py)
 set(_wam_py_outputs)
 foreach(f IN LISTS _wam_py_files)
   add_custom_command(OUTPUT ${PROJECT_BINARY_DIR}/python/wam/${f}

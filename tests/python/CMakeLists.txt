@@ -7,7 +7,7 @@ if(TARGET wam_python)
     COMMAND sh -c "\"$0\" -c 'import numpy, pytest' 2>/dev/null || { echo \"$0 lacks numpy or pytest: install python3-numpy python3-pytest (scripts/setup)\"; exit 1; }; exec \"$0\" -m pytest -q -p no:cacheprovider \"$1\""
       ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR})
   set_tests_properties(python_pytest PROPERTIES
-    LABELS "python;core;sim"
+    LABELS "python;core;sim;can"
     ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;WAM_SIM=$<TARGET_FILE:wam-sim>;PYTHONDONTWRITEBYTECODE=1"
     TIMEOUT 600 COST 20)
 elseif(_wam_python_missing)
@@ -15,5 +15,5 @@ elseif(_wam_python_missing)
   # what it needs.
   add_test(NAME python_pytest COMMAND sh -c "echo \"the Python package (import wam) was not built: $0\"; exit 1"
     "${_wam_python_missing}")
-  set_tests_properties(python_pytest PROPERTIES LABELS "python;core;sim")
+  set_tests_properties(python_pytest PROPERTIES LABELS "python;core;sim;can")
 endif()

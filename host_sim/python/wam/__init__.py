@@ -11,7 +11,7 @@ The firmware's control core in double, through pybind11 (the extension ``wam._wa
   the dynamical projectors of Eqs. 10–13);
 - ``HybridConfig``, ``Controller`` (one ``tick`` of Eq. 37), ``STATUS``, ``status_names``.
 
-Submodule: ``wam.sim`` (wam-sim in this process).
+Submodules: ``wam.sim`` (wam-sim in this process), ``wam.can`` (the puck protocol).
 
 Arrays go in as any sequence of numbers and come out as numpy arrays; a wrong shape, a
 non-number, or NaN where the core does not check for it itself is a ValueError.
@@ -54,4 +54,4 @@ from ._wam import (  # noqa: F401
     pinv,
     status_names,
 )
-from . import sim  # noqa: F401,E402
+from . import can, sim  # noqa: F401,E402
