@@ -9,6 +9,7 @@
 #include <string>
 
 #include "wam/app/wam_bus_master.h"
+#include "wam/core/robot_model.h"
 #include "wam/core/wam4_params.h"
 
 namespace wam::sim {
@@ -156,15 +157,10 @@ std::string wam4_urdf(const UrdfOptions& options) {
   o << "</wam:j2mp>\n    <wam:rotor_inertia>";
   for (std::size_t k = 0; k < p.rotor_inertia_kgm2.size(); ++k) o << (k ? " " : "") << num(p.rotor_inertia_kgm2[k]);
   o << "</wam:rotor_inertia>\n    <wam:reflected_rotor_inertia>";
-  constexpr int N = wam4::kJoints;
-  for (int r = 0; r < N; ++r)
-    for (int c = 0; c < N; ++c) {
-      double v = 0.0;
-      for (int m = 0; m < N; ++m)
-        v += p.j2mp[static_cast<std::size_t>(m * N + r)] * p.rotor_inertia_kgm2[static_cast<std::size_t>(m)] *
-             p.j2mp[static_cast<std::size_t>(m * N + c)];
-      o << (r || c ? " " : "") << num(v);
-    }
+  // The core's own reflected matrix (robot_model.h), not a second computation of it.
+  const Wam4Model<double> model = make_wam4_model<double>();
+  for (int r = 0; r < wam4::kJoints; ++r)
+    for (int c = 0; c < wam4::kJoints; ++c) o << (r || c ? " " : "") << num(model.rotor_inertia(r, c));
   o << "</wam:reflected_rotor_inertia>\n  </wam:transmission>\n</robot>\n";
   return o.str();
 }
