@@ -1,0 +1,194 @@
+"""Parsers of the tools' outputs that scripts/report turns into RESULTS.md, and the number formats
+the README prints (standard library only). Each parser takes the text (or the decoded JSON) a
+tool wrote and returns plain values; a text that lacks what the parser needs raises
+ParseError, naming what is missing, so that a changed output format fails the report loudly.
+tests/report/test_report_parsers.py feeds them sample outputs.
+"""
+import math
+import re
+
+
+class ParseError(ValueError):
+    pass
+
+
+# ---- number formats, as the README prints them -----------------------------------------------
+
+def thousands(x):
+    """An integer count with thousands separators: 5371 -> '5,371'."""
+    return "{:,}".format(int(round(x)))
+
+
+def sig(x, digits=3):
+    """`digits` significant digits, trailing zeros kept (sig(7, 3) = '7.00', sig(466.2) = '466');
+    below 1e-3 in exponent form."""
+    if x is None or not math.isfinite(x):
+        return "nan"
+    a = abs(x)
+    if a == 0:
+        return "0"
+    if a < 1e-3:
+        return exp_form(x, digits)
+    decimals = max(0, digits - 1 - math.floor(math.log10(a)))
+    s = "%.*f" % (decimals, x)
+    # Rounding can carry into one more digit (9.996 -> 10.00): redo with one decimal less.
+    if decimals > 0 and len(s.lstrip("-").replace(".", "").lstrip("0")) > digits:
+        s = "%.*f" % (decimals - 1, x)
+    return s
+
+
+def exp_form(x, digits=3):
+    """Exponent form without padding: 1.17e-05 -> '1.17e-5', 2.1e-14."""
+    m, e = ("%.*e" % (digits - 1, x)).split("e")
+    return "%se%d" % (m, int(e))
+
+
+def percent(fraction):
+    """A load as a percentage with at most two decimals, trailing zeros dropped: 0.3475 -> '34.75'."""
+    s = "%.2f" % (100.0 * fraction)
+    return s.rstrip("0").rstrip(".") if "." in s else s
+
+
+def ratio(x):
+    """A ratio to two significant digits under 10 (5.2), else whole (22)."""
+    return "%.1f" % x if x < 10 else "%.0f" % x
+
+
+# ---- Google Benchmark (--benchmark_format=json / --benchmark_out) ----------------------------
+
+_TO_NS = {"ns": 1.0, "us": 1e3, "ms": 1e6, "s": 1e9}
+
+
+def bench_medians(data):
+    """{benchmark name: median wall time in ns} from Google Benchmark's JSON: the 'median'
+    aggregate where there is one, else the median of the iteration runs."""
+    runs = {}
+    medians = {}
+    for b in data.get("benchmarks", []):
+        name = b.get("run_name", b.get("name"))
+        t = b["real_time"] * _TO_NS[b.get("time_unit", "ns")]
+        if b.get("run_type") == "aggregate":
+            if b.get("aggregate_name") == "median":
+                medians[name] = t
+        else:
+            runs.setdefault(name, []).append(t)
+    for name, ts in runs.items():
+        if name not in medians:
+            ts = sorted(ts)
+            n = len(ts)
+            medians[name] = ts[n // 2] if n % 2 else 0.5 * (ts[n // 2 - 1] + ts[n // 2])
+    if not medians:
+        raise ParseError("no benchmark results in the JSON")
+    return medians
+
+
+# ---- the self-test images (board/*/selftest_main.cpp, under scripts/run-qemu --icount) -------
+
+_CLASSES = {
+    "all": "all",
+    "ok": "status ok: the full hybrid law",
+    "damped": "J damped",
+    "safe": "saturated, clamped or faulted",
+}
+_COMPONENTS = [
+    ("fk", "forward kinematics"),
+    ("j", "J"),
+    ("jdot", "Jdot qdot (not in the tick)"),
+    ("h", "H (CRBA)"),
+    ("c", "C (RNEA)"),
+    ("pinv", "J pseudo-inverse"),
+    ("nj", "Nj rank + decomposition defect"),
+    ("omega", "Omega_mj u, Omega_fj z"),
+]
+
+
+def parse_selftest(text):
+    """A self-test's report: vectors, compared, max |dtau| (N m), tolerance, status mismatches,
+    non-finite; per tick class (all, ok, damped, safe) ticks, min, mean, max; the components'
+    means; the calibration (instructions per count) where the image prints one."""
+    m = re.search(r"^selftest: (\d+) vectors, (\d+) compared; max \|dtau\| = (\S+) N m at vector \d+ "
+                  r"\(tolerance (\S+) N m\); status mismatches (\d+), non-finite (\d+)", text, re.M)
+    if not m:
+        raise ParseError("no 'selftest: N vectors, ... max |dtau|' line")
+    r = {"vectors": int(m.group(1)), "compared": int(m.group(2)), "max_dtau": float(m.group(3)),
+         "tolerance": float(m.group(4)), "status_mismatches": int(m.group(5)), "non_finite": int(m.group(6))}
+    if not re.search(r"^selftest: PASS$", text, re.M):
+        raise ParseError("the self-test did not print 'selftest: PASS'")
+    r["ticks"] = {}
+    for key, label in _CLASSES.items():
+        m = re.search(r"^instructions per tick \(%s, (\d+) ticks\): min (\d+) mean (\d+) max (\d+)$" % re.escape(label),
+                      text, re.M)
+        if not m:
+            raise ParseError("no instruction count for '%s'" % label)
+        r["ticks"][key] = {"n": int(m.group(1)), "min": int(m.group(2)), "mean": int(m.group(3)), "max": int(m.group(4))}
+    r["components"] = {}
+    for key, label in _COMPONENTS:
+        m = re.search(r"^  %s: (\d+)$" % re.escape(label), text, re.M)
+        if not m:
+            raise ParseError("no component count for '%s'" % label)
+        r["components"][key] = int(m.group(1))
+    m = re.search(r"^calibration: .* ([0-9.]+) instructions per count; expected ([0-9.]+)", text, re.M)
+    r["calibration"] = (float(m.group(1)), float(m.group(2))) if m else None
+    return r
+
+
+def selftest_budget(cmd):
+    """The instruction budget selftest_qemu.sh was given (its BUDGET argument), or None for 'none'.
+    cmd: the test's command as words (selftest_qemu.sh [--calibrated] RUN_QEMU IMAGE BUDGET ...)."""
+    words = [w for w in cmd if w != "--calibrated"]
+    i = next((k for k, w in enumerate(words) if w.endswith("selftest_qemu.sh")), None)
+    if i is None or len(words) < i + 4:
+        raise ParseError("not a selftest_qemu.sh command: %s" % " ".join(cmd))
+    b = words[i + 3]
+    return None if b == "none" else int(b)
+
+
+# ---- scripts/check-image and scripts/stack-depth ---------------------------------------------
+
+def parse_check_image(text):
+    """(flash bytes, static RAM bytes) from scripts/check-image's report."""
+    m = re.search(r"^check-image: \S+: flash (\d+) bytes .*, static RAM (\d+) bytes", text, re.M)
+    if not m:
+        raise ParseError("no 'check-image: IMAGE: flash N bytes ..., static RAM N bytes' line")
+    return int(m.group(1)), int(m.group(2))
+
+
+def parse_stack_depth(text):
+    """{root: worst-case bytes} from scripts/stack-depth's report, and the roots whose --forbid
+    found nothing reachable: (depths, clean roots)."""
+    depths = {m.group(1): int(m.group(2))
+              for m in re.finditer(r"^(\S.*?): worst-case stack (\d+) bytes$", text, re.M)}
+    if not depths:
+        raise ParseError("no 'ROOT: worst-case stack N bytes' line")
+    clean = {m.group(1) for m in re.finditer(r"^(\S.*?): nothing matching .* is reachable", text, re.M)}
+    return depths, clean
+
+
+def option_values(cmd, option):
+    """Every value of `option` in a command's words (--budget A=1 --budget B=2 -> ['A=1', 'B=2'])."""
+    return [cmd[i + 1] for i, w in enumerate(cmd[:-1]) if w == option]
+
+
+# ---- the bus: wam-ctrl's summary.json ------------------------------------------------------
+
+def bus_measured(summary):
+    """The bus accounting of a wam-ctrl run (its summary.json, decoded): frames and worst-case
+    bits per control tick, the loads at 1 kHz and 500 Hz, ticks."""
+    try:
+        b = summary["bus"]
+        return {"frames_per_tick": float(b["frames_per_tick"]), "bits_per_tick": float(b["bits_per_tick_worst_case"]),
+                "load_1khz": float(b["load_1khz"]), "load_500hz": float(b["load_500hz"]),
+                "ticks": int(summary["ticks"]), "safety_polls": int(summary.get("safety_polls", 0)),
+                "error_frames": int(b["error_frames"])}
+    except (KeyError, TypeError, ValueError) as e:
+        raise ParseError("summary.json has no complete 'bus' section (%s)" % e)
+
+
+# ---- the fault campaign's table.md ----------------------------------------------------------
+
+def campaign_rows(text):
+    """The rows of wam-fault-campaign's table (its header included), as written."""
+    rows = [l for l in text.splitlines() if l.startswith("|")]
+    if len(rows) < 3 or not rows[0].startswith("| fault |"):
+        raise ParseError("no '| fault | ...' table")
+    return rows
