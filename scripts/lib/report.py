@@ -181,6 +181,18 @@ def paper_part(runs):
     for d, name in (("paper", "double"), ("paper-float", "float"), ("paper-fixed", "fixed Q9.22")):
         s = load(os.path.join(runs, d, "summary.json"))
         lines.append("| %s | %s | %s |" % (name, joints_mrad(s["joint_rms_error_rad"], 4), rp.sig(s["force_rms_error_n"], 4)))
+    quiet = load(os.path.join(runs, "paper-no-noise", "summary.json"))
+    lines += ["", "With the drive noise off (`--noise 0,0,0,0`): force RMS %s N (%s with it), joint RMS %s mrad."
+              % (rp.sig(quiet["force_rms_error_n"]), rp.sig(load(os.path.join(runs, "paper", "summary.json"))["force_rms_error_n"]),
+                 joints_mrad(quiet["joint_rms_error_rad"])), ""]
+    path = os.path.join(runs, "fixed-core.txt")
+    fx = parsed(rp.parse_fixed_core, path)
+    lines += ["The fixed-point core's torque against the double core's, tick by tick (`test_fixed_core`, "
+              "`FixedCore.*`: the same inputs to both):", "",
+              "| states | \\|Δτ\\| p99 / max (N·m) | puck units off double, p99 / max | faulted |", "|---|---|---|---|"]
+    for name, r in fx.items():
+        lines.append("| %s (%s kOk compared) | %s / %s | %d / %d | %d |" % (name, rp.thousands(r["compared"]), rp.exp_form(r["p99"], 2),
+                     rp.exp_form(r["max"], 2), r["units_p99"], r["units_max"], r["faulted"]))
     return lines + [""] + commands_of(runs, "paper")
 
 
@@ -200,6 +212,9 @@ def gains_part(runs):
     lines += ["", "In words: the hybrid law gives joint RMS %s mrad on joint 1 at X = %s (force %s N); "
               "Raibert–Craig %s mrad at X = %s (force %s N)." % (h + r), ""]
     return lines + commands_of(runs, "gains")
+
+
+GOAL_PERCENT = 85  # the bus load the full cycle should stay under at 1 kHz (README, CAN)
 
 
 def bus_part(runs):
@@ -230,6 +245,10 @@ def bus_part(runs):
         "1 kHz and %s %% at 500 Hz; %d error frames."
         % (m["frames_per_tick"], m["bits_per_tick"], rp.thousands(m["ticks"]), m["safety_polls"],
            "%.1f" % (100 * m["load_1khz"]), "%.1f" % (100 * m["load_500hz"]), m["error_frames"]),
+        "",
+        "Against the goal of %d %% at 1 kHz: %s (the formula's cycle %s %%, plus %.0f bits per tick on average for the "
+        "safety poll)." % (GOAL_PERCENT, "under" if 100 * m["load_1khz"] < GOAL_PERCENT else "over",
+                           rp.percent(c["load_1khz"][1]), polled - c["worst_case"]),
         "",
     ] + commands_of(runs, "bus")
 

@@ -184,6 +184,25 @@ def bus_measured(summary):
         raise ParseError("summary.json has no complete 'bus' section (%s)" % e)
 
 
+# ---- test_fixed_core's report lines ---------------------------------------------------------
+
+def parse_fixed_core(text):
+    """{states: compared, faulted, |dtau| p50/p99/max (N m), puck units p50/p99/max} from the
+    '[ fixed   ] NAME: ...' lines test_fixed_core prints, in its order."""
+    out = {}
+    for m in re.finditer(r"^\[ fixed +\] (.+?): (\d+) law ticks .*?, (\d+) faulted .*?; (\d+) kOk compared", text, re.M):
+        out[m.group(1)] = {"ticks": int(m.group(2)), "faulted": int(m.group(3)), "compared": int(m.group(4))}
+    for m in re.finditer(r"^\[ fixed +\] (.+?): \|dtau\| p50 (\S+), p99 (\S+), max (\S+) N m; "
+                         r"puck units p50 (\d+), p99 (\d+), max (\d+)$", text, re.M):
+        if m.group(1) not in out:
+            raise ParseError("a |dtau| line for '%s' without its ticks line" % m.group(1))
+        out[m.group(1)].update({"p50": float(m.group(2)), "p99": float(m.group(3)), "max": float(m.group(4)),
+                                "units_p50": int(m.group(5)), "units_p99": int(m.group(6)), "units_max": int(m.group(7))})
+    if not out or any("p99" not in r for r in out.values()):
+        raise ParseError("no complete '[ fixed   ] NAME: ... |dtau| ...' lines")
+    return out
+
+
 # ---- the fault campaign's table.md ----------------------------------------------------------
 
 def campaign_rows(text):
