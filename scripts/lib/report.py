@@ -522,8 +522,17 @@ def pil_part(runs):
 def campaign_part(runs):
     path = os.path.join(runs, "campaign", "table.md")
     rows = parsed(rp.campaign_rows, path)
-    return ["## Fault campaign (`wam-fault-campaign --seeds 50`, every tick of every run checked)", ""] + rows + [""] + \
-        commands_of(runs, "campaign")
+    runs_tsv = os.path.join(runs, "campaign", "runs.tsv")
+    summary = parsed(rp.campaign_runs, runs_tsv)
+    lines = ["## Fault campaign (`wam-fault-campaign --seeds 50`, every tick of every run checked)", ""] + rows + [""]
+    for fault, (stale, ticks) in summary["stale"].items():
+        lines.append("- %s: %s of %s ticks (%s %%) computed from a reply no master can tell is stale."
+                     % (fault, rp.thousands(stale), rp.thousands(ticks), "%.2f" % (100.0 * stale / ticks)))
+    w = summary["worst_completed"]
+    if w:
+        lines.append("- The worst completed run stayed within %s mrad of the reference (%s, seed %d)." % ("%.1f" % w[0], w[1], w[2]))
+    lines.append("")
+    return lines + commands_of(runs, "campaign")
 
 
 def main():

@@ -211,3 +211,30 @@ def campaign_rows(text):
     if len(rows) < 3 or not rows[0].startswith("| fault |"):
         raise ParseError("no '| fault | ...' table")
     return rows
+
+
+def campaign_runs(text):
+    """From wam-fault-campaign's runs.tsv (a header line, then one run per line): per fault class
+    with stale ticks (stale, ticks), and the completed run farthest from the reference
+    (max joint error in mrad, fault, seed) or None."""
+    lines = text.splitlines()
+    if not lines:
+        raise ParseError("runs.tsv is empty")
+    head = lines[0].split("\t")
+    need = ["fault", "seed", "ticks", "undetectable_stale", "outcome", "max_joint_error_mrad"]
+    if any(k not in head for k in need):
+        raise ParseError("runs.tsv lacks the columns %s" % ", ".join(k for k in need if k not in head))
+    col = {k: head.index(k) for k in need}
+    stale, ticks, worst = {}, {}, None
+    for line in lines[1:]:
+        f = line.split("\t")
+        if len(f) < len(head):
+            raise ParseError("a short line in runs.tsv: %r" % line)
+        fault = f[col["fault"]]
+        ticks[fault] = ticks.get(fault, 0) + int(f[col["ticks"]])
+        stale[fault] = stale.get(fault, 0) + int(f[col["undetectable_stale"]])
+        if f[col["outcome"]] == "completed":
+            e = float(f[col["max_joint_error_mrad"]])
+            if worst is None or e > worst[0]:
+                worst = (e, fault, int(f[col["seed"]]))
+    return {"stale": {k: (v, ticks[k]) for k, v in stale.items() if v}, "worst_completed": worst}

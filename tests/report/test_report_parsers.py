@@ -157,6 +157,17 @@ class Parsers(unittest.TestCase):
         with self.assertRaises(rp.ParseError):
             rp.parse_fixed_core(t.splitlines()[1])  # ticks without the |dtau| line
 
+    def test_campaign_runs(self):
+        t = ("fault\tseed\tticks\tcomputed\tundetectable_stale\toutcome\tmax_joint_error_mrad\n"
+             "delay 1-5 ticks\t1\t1011\t990\t2\tcompleted\t12.5\n"
+             "delay 1-5 ticks\t2\t400\t390\t1\tstopped cleanly\t30.0\n"
+             "corrupt 1 %\t7\t1011\t1000\t0\tcompleted\t17.7\n")
+        r = rp.campaign_runs(t)
+        self.assertEqual(r["stale"], {"delay 1-5 ticks": (3, 1411)})
+        self.assertEqual(r["worst_completed"], (17.7, "corrupt 1 %", 7))  # a stopped run does not count
+        with self.assertRaises(rp.ParseError):
+            rp.campaign_runs("fault\tseed\n")
+
     def test_campaign_rows(self):
         t = "x\n\n| fault | runs |\n|---|---:|\n| drop 1 % | 50 |\n\nwall 49 s\n"
         self.assertEqual(rp.campaign_rows(t), ["| fault | runs |", "|---|---:|", "| drop 1 % | 50 |"])
