@@ -469,7 +469,7 @@ def mcu_part(runs):
               "(`scripts/lib/run_ctest.py`; the exact command lines are in `out/report/mcu/<preset>/<test>.cmd`):", ""]
     with open(os.path.join(runs, "commands.tsv"), encoding="utf-8") as fh:
         lines += ["- `%s`" % l.rstrip("\n").partition("\t")[2] for l in fh if l.startswith("mcu\t")]
-    return lines + [""]
+    return lines
 
 
 def pil_part(runs):
@@ -573,8 +573,14 @@ def main():
     for p in parts:
         if p not in renderers:
             fail("unknown part '%s'" % p)
-        took = " (%.0f s)" % times[p] if p in times else ""
-        out += ["<!-- part: %s -->" % p, "", "_Part `%s`%s._" % (p, took), ""] + renderers[p]() + [""]
+        took = ", %.0f s" % times[p] if p in times else ""
+        body = renderers[p]()
+        if p in ("sim", "seeds", "urdf"):
+            body = body + ([""] if body[-1] else []) + commands_of(a.runs, p)
+        # The part's name and run time under its first heading.
+        at = next((i + 1 for i, l in enumerate(body) if l.startswith("## ")), 0)
+        body = body[:at] + ["", "_Part `%s`%s._" % (p, took)] + body[at:]
+        out += ["<!-- part: %s -->" % p, ""] + body + [""]
     with open(a.out, "w", encoding="utf-8") as f:
         f.write("\n".join(out).rstrip("\n") + "\n")
 
