@@ -2,13 +2,14 @@
 # planner, the controllers under test, and the `wam-sim` command. Double precision throughout;
 # it links the very same control core as the firmware (wam::core).
 #
-# Three libraries, so that wam-ctrl (the firmware application on the host) links no simulator:
+# Four libraries, so that wam-ctrl (the firmware application on the host) links no simulator:
 #   wam_host_io   the host's buses and tools: SocketCAN, SLCAN (serial adapters, the PIL link),
 #                 the in-memory bus, the bus recorder (candump log), command-line helpers
 #   wam_ctrl      wam-ctrl's shell around the firmware's ContactApp (host tick source, clock,
 #                 console, ctrl.csv, summary.json), and its bus tools (probe, get, set)
 #   wam_sim       the simulated WAM: plant, sensors, planner, controllers, experiment, virtual
-#                 pucks and their CAN server, wam-sim's command line
+#                 pucks and their CAN server, wam-sim's command line, the seed study
+#   wam_campaign  the fault campaign (wam-fault-campaign and its test)
 add_library(wam_host_io STATIC
   src/cli_util.cpp
   src/memory_bus.cpp
@@ -33,7 +34,6 @@ add_library(wam_sim STATIC
   src/experiment.cpp
   src/cli.cpp
   src/fault_plan.cpp
-  src/fault_campaign.cpp
   src/virtual_wam.cpp
   src/puck_properties.cpp
   src/pendant_fifo.cpp
@@ -54,8 +54,15 @@ target_link_libraries(wam-sim PRIVATE wam::sim)
 wam_warnings(wam-sim)
 
 # The fault campaign (issue 14, item 4; scripts/fault-campaign runs it).
+# The fault campaign's harness (fault_campaign.h), apart from wam_sim: only its program and its
+# test use it, and the fuzz build, which compiles wam_sim with coverage for the fuzz targets,
+# need not compile its largest file (about a minute of compiler time under ASan there).
+add_library(wam_campaign STATIC src/fault_campaign.cpp)
+target_link_libraries(wam_campaign PUBLIC wam_sim)
+wam_warnings(wam_campaign)
+
 add_executable(wam-fault-campaign src/campaign_main.cpp)
-target_link_libraries(wam-fault-campaign PRIVATE wam::sim)
+target_link_libraries(wam-fault-campaign PRIVATE wam_campaign)
 wam_warnings(wam-fault-campaign)
 
 # wam-ctrl: the firmware's bus master (firmware/include/wam/app/) on the host's SocketCAN.

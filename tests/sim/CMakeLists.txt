@@ -48,9 +48,16 @@ set_tests_properties(socketcan_vcan PROPERTIES LABELS "sim;can;socketcan;vcan" T
 
 # Host-in-the-loop over SocketCAN, two processes: wam-ctrl drives wam-sim --can over vcan0 (in
 # the VM where the kernel has no vcan), and canplayer replays wam-ctrl's candump log.
-add_test(NAME hil_vcan COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_vcan.sh --script ${CMAKE_CURRENT_SOURCE_DIR}/hil_vcan.sh
-  ${PROJECT_SOURCE_DIR}/scripts/vm-run $<TARGET_FILE:wam-sim> $<TARGET_FILE:wam-ctrl>)
-set_tests_properties(hil_vcan PROPERTIES LABELS "sim;can;socketcan;vcan;hil" TIMEOUT 1200 COST 80)
+# Not in the sanitizer build (WAM_SANITIZED): the two-process runs over vcan run in the release
+# build only. Under ASan they ran the same code paths as their in-process tests, which the
+# sanitizer build runs (test_ctrl_app, test_barrett_compat, test_bus_tools, and the SocketCAN
+# backend itself in socketcan_vcan), but in the VM without KVM: 92 + 75 + 42 s of the ASan
+# stage's 310 s ctest (December 2026), for no code the sanitizers do not already see.
+if(NOT WAM_SANITIZED)
+  add_test(NAME hil_vcan COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_vcan.sh --script ${CMAKE_CURRENT_SOURCE_DIR}/hil_vcan.sh
+    ${PROJECT_SOURCE_DIR}/scripts/vm-run $<TARGET_FILE:wam-sim> $<TARGET_FILE:wam-ctrl>)
+  set_tests_properties(hil_vcan PROPERTIES LABELS "sim;can;socketcan;vcan;hil" TIMEOUT 1200 COST 80)
+endif()
 
 # wam-ctrl's run against wam-sim's CAN server, in one process over the in-memory bus.
 wam_test(test_ctrl_app LABELS sim can hil)
@@ -81,7 +88,7 @@ target_link_libraries(test_fault_plan PRIVATE wam::sim)
 # The fault campaign, short (3 seeds per fault class; scripts/fault-campaign runs 50), and its
 # checker's own tests.
 wam_test(test_fault_campaign LABELS sim safety campaign)
-target_link_libraries(test_fault_campaign PRIVATE wam::sim)
+target_link_libraries(test_fault_campaign PRIVATE wam_campaign)
 
 # Issue 16's compatibility client: libbarrett's standard start-up and run, played frame by frame
 # by our own code (barrett_client.h; libbarrett is neither included nor built), on SocketCAN.
@@ -95,9 +102,11 @@ wam_warnings(wam-barrett-client)
 # wam-barrett-client masters in a row, in the VM where the kernel has no vcan (like hil_vcan).
 wam_test(test_barrett_compat LABELS sim can compat SOURCES test_barrett_compat.cpp barrett_client.cpp)
 target_link_libraries(test_barrett_compat PRIVATE wam::sim)
-add_test(NAME barrett_compat_vcan COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_vcan.sh --script ${CMAKE_CURRENT_SOURCE_DIR}/barrett_compat_vcan.sh
-  ${PROJECT_SOURCE_DIR}/scripts/vm-run $<TARGET_FILE:wam-sim> $<TARGET_FILE:wam-barrett-client>)
-set_tests_properties(barrett_compat_vcan PROPERTIES LABELS "sim;can;socketcan;vcan;compat" TIMEOUT 1200 COST 90)
+if(NOT WAM_SANITIZED)
+  add_test(NAME barrett_compat_vcan COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_vcan.sh --script ${CMAKE_CURRENT_SOURCE_DIR}/barrett_compat_vcan.sh
+    ${PROJECT_SOURCE_DIR}/scripts/vm-run $<TARGET_FILE:wam-sim> $<TARGET_FILE:wam-barrett-client>)
+  set_tests_properties(barrett_compat_vcan PROPERTIES LABELS "sim;can;socketcan;vcan;compat" TIMEOUT 1200 COST 90)
+endif()
 
 # wam-ctrl's bus tools (probe, get, set; issue 15, point 3): against the virtual WAM over the
 # in-memory bus; the executable's exit statuses, and its tools over an SLCAN line to wam-sim;
@@ -107,6 +116,8 @@ target_link_libraries(test_bus_tools PRIVATE wam::sim)
 add_test(NAME bus_tools_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bus_tools_cli.sh $<TARGET_FILE:wam-sim> $<TARGET_FILE:wam-ctrl>
   ${CMAKE_CURRENT_BINARY_DIR}/bus_tools_cli)
 set_tests_properties(bus_tools_cli PROPERTIES LABELS "sim;can;slcan;cli" TIMEOUT 300 COST 10)
-add_test(NAME bus_tools_vcan COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_vcan.sh --script ${CMAKE_CURRENT_SOURCE_DIR}/bus_tools_vcan.sh
-  ${PROJECT_SOURCE_DIR}/scripts/vm-run $<TARGET_FILE:wam-sim> $<TARGET_FILE:wam-ctrl>)
-set_tests_properties(bus_tools_vcan PROPERTIES LABELS "sim;can;socketcan;vcan;cli" TIMEOUT 1200 COST 60)
+if(NOT WAM_SANITIZED)
+  add_test(NAME bus_tools_vcan COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_vcan.sh --script ${CMAKE_CURRENT_SOURCE_DIR}/bus_tools_vcan.sh
+    ${PROJECT_SOURCE_DIR}/scripts/vm-run $<TARGET_FILE:wam-sim> $<TARGET_FILE:wam-ctrl>)
+  set_tests_properties(bus_tools_vcan PROPERTIES LABELS "sim;can;socketcan;vcan;cli" TIMEOUT 1200 COST 60)
+endif()
