@@ -15,17 +15,25 @@ else()
 endif()
 option(WAM_BUILD_TESTS "Build the host tests (GoogleTest, orocos KDL)" ${_wam_host_default})
 option(WAM_BUILD_BENCH "Build the host benchmarks (Google Benchmark)" ${_wam_host_default})
-# libFuzzer targets (tests/fuzz/, scripts/fuzz). Clang only; the whole tree is then compiled
-# with coverage instrumentation (-fsanitize=fuzzer-no-link), so that the libraries the targets
-# link (host_sim/) give the fuzzer feedback as the header-only firmware code does.
+# libFuzzer targets (tests/fuzz/, scripts/fuzz). Clang only. With WAM_FUZZ_LIB_COVERAGE (the
+# default; build/fuzz, scripts/fuzz) the whole tree is compiled with coverage instrumentation
+# (-fsanitize=fuzzer-no-link), so that the libraries the targets link (host_sim/) give the
+# fuzzer feedback as the header-only firmware code does. Without it (the asan preset, which CI
+# runs) only the targets themselves are: the firmware code they fuzz is header-only and compiled
+# in them (the puck codec, the SLCAN framing, the bus master), the libraries' code runs without
+# guiding the fuzzer, and the tests sharing those libraries run at the sanitizers' speed instead
+# of two to three times slower (README, CI and its time).
 option(WAM_FUZZ "Build the libFuzzer targets in tests/fuzz (needs clang++)" OFF)
+option(WAM_FUZZ_LIB_COVERAGE "With WAM_FUZZ: libFuzzer's coverage on every file, not only the fuzz targets" ON)
 if(WAM_FUZZ)
   if(CMAKE_CROSSCOMPILING OR NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "WAM_FUZZ=ON needs a host clang++ (libFuzzer); this build's C++ compiler is "
                         "${CMAKE_CXX_COMPILER_ID} (${CMAKE_CXX_COMPILER}): configure with "
                         "-DCMAKE_CXX_COMPILER=clang++, or use scripts/fuzz --build")
   endif()
-  add_compile_options(-fsanitize=fuzzer-no-link)
+  if(WAM_FUZZ_LIB_COVERAGE)
+    add_compile_options(-fsanitize=fuzzer-no-link)
+  endif()
 endif()
 
 include(cmake/warnings.cmake)
