@@ -2,7 +2,7 @@
 """The bus budget of one control cycle from the protocol's formula (bus_budget.h, spec §5),
 through the Python package (wam.can), as JSON on stdout for scripts/report's bus part:
 the hybrid cycle with and without the F/T sensor, and the safety module's MODE poll that the
-bus master adds every `safety_poll_ticks` (10) ticks: a GET MODE and its property reply.
+bus master adds every `running_poll_s` (50 ms) once running: a GET MODE and its property reply.
 
   PYTHONPATH=build/release/python python3 scripts/lib/bus_budget.py
 """
@@ -10,12 +10,13 @@ import json
 
 import wam.can as can
 
-SAFETY_POLL_TICKS = 10  # BusMasterConfig::safety_poll_ticks (wam_bus_master.h)
+RUNNING_POLL_S = 0.05   # BusMasterConfig::running_poll_s (wam_bus_master.h)
 SAFETY_VERS = 200       # the virtual safety module's VERS (its table: VERS >= 61)
 
 
 def main():
-    out = {"bit_rate_bps": 1.0e6, "safety_poll_ticks": SAFETY_POLL_TICKS}
+    out = {"bit_rate_bps": 1.0e6, "running_poll_s": RUNNING_POLL_S,
+           "safety_poll_ticks_1khz": round(RUNNING_POLL_S * 1000.0)}
     for key, ft in (("with_ft", True), ("without_ft", False)):
         b = can.hybrid_cycle_bits(with_force_sensor=ft)
         out[key] = {

@@ -220,7 +220,7 @@ GOAL_PERCENT = 85  # the bus load the full cycle should stay under at 1 kHz (REA
 def bus_part(runs):
     b = load(os.path.join(runs, "bus-formula.json"))
     c, p = b["with_ft"], b["safety_poll"]
-    n = b["safety_poll_ticks"]
+    n = b["safety_poll_ticks_1khz"]
     polled = c["worst_case"] + p["worst_case"] / n
     try:
         m = rp.bus_measured(load(os.path.join(runs, "bus-ctrl", "summary.json")))
@@ -232,7 +232,8 @@ def bus_part(runs):
         "`hybrid_cycle_bits`, `bus_load`, `max_cycle_rate_hz`): one hybrid cycle with force sensing is %d frames, "
         "%d bits unstuffed and %d bits worst case, i.e. %s %% / %s %% of a 1 Mbit/s bus at 1 kHz (%s %% / %s %% at "
         "500 Hz); the bus's ceiling for this cycle is %s Hz. Without the F/T sensor: %d frames, %d / %d bits. "
-        "The safety module's MODE poll every %dth tick (a GET and its reply) is %d frames, %d worst-case bits: "
+        "The safety module's MODE poll once running, every 50 ms (every %dth tick at 1 kHz; every 10th while "
+        "waiting for Activate), a GET and its reply, is %d frames, %d worst-case bits: "
         "%s worst-case bits per tick on average, %s %% at 1 kHz."
         % (c["frames"], c["unstuffed"], c["worst_case"], rp.percent(c["load_1khz"][0]), rp.percent(c["load_1khz"][1]),
            rp.percent(c["load_500hz"][0]), rp.percent(c["load_500hz"][1]), rp.thousands(c["max_rate_hz"]),

@@ -59,12 +59,14 @@ for k in held_ticks zero_torque_ticks idle_stops missing_position missing_ft mal
   [ "$(json "$cs" $k)" = 0 ] || bad "wam-ctrl $k = $(json "$cs" $k), expected 0"
 done
 # Every tick on the wire: GET P, GET FT, 4 positions, 2 F/T, 1 packed torque = 9 frames, and
-# 835 worst-case bits (spec sheet §5): 83.5 % of 1 Mbit/s at 1 kHz.
-# 9 frames and 835 worst-case bits a tick (spec §5), and every 10th tick the safety module's
-# GET MODE and its reply (2 frames, 180 bits; issue 16): 102 polls in the 1,011 ticks.
-[ "$(json "$cs" frames_per_tick)" = 9.2018 ] || bad "frames per tick $(json "$cs" frames_per_tick), expected 9.2018"
-[ "$(json "$cs" bits_per_tick_worst_case)" = 853.16 ] || bad "bits per tick $(json "$cs" bits_per_tick_worst_case), expected 853.16"
-lt "$(json "$cs" load_1khz)" 0.86 || bad "1 kHz load $(json "$cs" load_1khz) is not under 86 %"
+# 835 worst-case bits (spec sheet §5): 83.5 % of 1 Mbit/s at 1 kHz. Besides, the safety
+# module's GET MODE and its reply (2 frames, 180 bits; issue 16) every 10th tick while waiting
+# for Activate and every 50 ms once running: 22 polls in the 1,011 ticks, 83.9 %, under the
+# 85 % goal.
+[ "$(json "$cs" safety_polls)" = 22 ] || bad "safety polls $(json "$cs" safety_polls), expected 22"
+[ "$(json "$cs" frames_per_tick)" = 9.0435 ] || bad "frames per tick $(json "$cs" frames_per_tick), expected 9.0435"
+[ "$(json "$cs" bits_per_tick_worst_case)" = 838.92 ] || bad "bits per tick $(json "$cs" bits_per_tick_worst_case), expected 838.92"
+lt "$(json "$cs" load_1khz)" 0.85 || bad "1 kHz load $(json "$cs" load_1khz) is not under 85 %"
 grep -q '"end": "the bus masters drove the arm and put it idle"' "$ss" || bad "wam-sim did not see the master's shutdown"
 [ "$(json "$ss" torque_frames)" -ge 1001 ] || bad "wam-sim saw $(json "$ss" torque_frames) torque frames"
 [ "$(json "$ss" malformed)" = 0 ] || bad "wam-sim counted malformed frames"

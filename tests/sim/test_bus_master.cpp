@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <sstream>
 
@@ -109,7 +110,7 @@ TEST(BusMaster, ForceSensingOffAsksNoFtFrames) {
     EXPECT_TRUE(out.wrench_measured.isZero());
   }
   // GET P and the torque frame out, the four positions in: no GET FT, no F/T frame; and in the
-  // first tick (every safety_poll_ticks = 10th) the safety module's GET MODE and its reply.
+  // first tick (then every running_poll_s = 50 ms) the safety module's GET MODE and its reply.
   EXPECT_EQ(r.master->counters().frames_sent - sent0, 2 * 10 + 1);
   EXPECT_EQ(r.master->counters().frames_received - recv0, 4 * 10 + 1);
   EXPECT_EQ(r.master->counters().missing_ft, 0);
@@ -117,7 +118,7 @@ TEST(BusMaster, ForceSensingOffAsksNoFtFrames) {
   const auto out = r.tick(0.01);
   EXPECT_TRUE(out.ran);
   EXPECT_FALSE(out.wrench_measured.isZero());
-  EXPECT_EQ(r.master->counters().frames_sent - sent0, 2 * 10 + 1 + 3 + 1);  // the 11th tick polls too
+  EXPECT_EQ(r.master->counters().frames_sent - sent0, 2 * 10 + 1 + 3);  // the 11th tick does not poll
 }
 
 TEST(BusMaster, ClosesTheContactTaskThroughTheBus) {
@@ -149,9 +150,9 @@ TEST(BusMaster, ClosesTheContactTaskThroughTheBus) {
   EXPECT_LT(worst_q, 2e-2);
   EXPECT_LT(rms_f, 1.0);
   // Spec §5: GET P, four 3-byte replies, GET FT, two 6-byte replies, one packed torque frame;
-  // every 10th tick (ticks 0, 10, ..., 1000) the safety module's GET MODE (65 worst-case bits)
-  // and its 6-byte reply (115).
-  const long polls = (ticks + 9) / 10;
+  // every 50 ms once running (ticks 0, 50, ..., 1000) the safety module's GET MODE (65
+  // worst-case bits) and its 6-byte reply (115).
+  const long polls = (ticks + 49) / 50;
   EXPECT_EQ(r.master->counters().safety_polls, polls);
   EXPECT_EQ(bc.frames, 9L * ticks + 2 * polls);
   EXPECT_EQ(bc.bits_worst_case, 835L * ticks + (65 + 115) * polls);
@@ -737,6 +738,50 @@ TEST(BusMaster, WaitsForShiftActivateWithTheCycleRunning) {
   EXPECT_EQ(r.wam->counters().torque_frames_ignored_idle, ignored);  // none ignored since the press
 }
 
+TEST(BusMaster, PollsTheSafetyModuleEvery10TicksWhileArmingAndEvery50msOnceRunning) {
+  {
+    Rig r;
+    ASSERT_TRUE(r.start().ok());
+    EXPECT_EQ(r.master->running_poll_ticks(), 50);  // 50 ms at 1 kHz
+    for (int k = 0; k < 120; ++k) ASSERT_TRUE(r.tick(k * 0.001).ran);
+    EXPECT_EQ(r.master->counters().safety_polls, 3);  // ticks 0, 50, 100
+  }
+  {
+    // While arming every arming_poll_ticks (10); from the activation on every 50 ms.
+    VirtualWamConfig vc;
+    vc.pendant.auto_activate = false;
+    Rig r(vc);
+    ASSERT_TRUE(r.master->startup().ok());
+    EXPECT_EQ(r.master->activate().failed_step, StartupStep::kNotActive);
+    for (int k = 0; k < 25; ++k) ASSERT_TRUE(r.tick(0.0).ran);
+    EXPECT_EQ(r.master->counters().safety_polls, 3);  // ticks 0, 10, 20
+    r.wam->press(PendantButton::kShiftActivate);
+    int k = 25;
+    for (; k < 40 && !r.tick(k * 0.001).activated; ++k) {}
+    EXPECT_EQ(k, 30);  // the poll of tick 30 saw ACTIVE
+    for (int j = k + 1; j <= k + 100; ++j) ASSERT_TRUE(r.tick(j * 0.001).ran);
+    EXPECT_EQ(r.master->counters().safety_polls, 4 + 2);  // then ticks 80 and 130
+  }
+  // The ticks of running_poll_s at the controller's period, rounded, at least one.
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  const struct {
+    double period_s, poll_s;
+    long ticks;
+  } cases[] = {{0.002, 0.05, 25}, {0.001, 0.0016, 2}, {0.001, 0.0014, 1}, {0.001, 0.0, 1},
+               {0.001, -1.0, 1},  {0.001, nan, 1},    {0.001, inf, 1000000}};
+  for (const auto& c : cases) {
+    MemoryBus bus{"membus1"};
+    HybridController<double> ctl{make_wam4_model<double>()};
+    HybridConfig<double> hc = HybridConfig<double>::wam4_default();
+    hc.period_s = c.period_s;
+    ASSERT_EQ(ctl.configure(hc), Status::kOk);
+    BusMasterConfig mc;
+    mc.running_poll_s = c.poll_s;
+    const WamBusMaster<double> m(bus.attach("host"), ctl, mc);
+    EXPECT_EQ(m.running_poll_ticks(), c.ticks) << c.period_s << " " << c.poll_s;
+  }
+}
+
 TEST(BusMaster, ShiftIdleOrTheEStopStopsTheTaskAtOnce) {
   for (const PendantButton b : {PendantButton::kShiftIdle, PendantButton::kEStop}) {
     Rig r;
@@ -744,10 +789,12 @@ TEST(BusMaster, ShiftIdleOrTheEStopStopsTheTaskAtOnce) {
     for (int k = 0; k < 20; ++k) ASSERT_TRUE(r.tick(k * 0.001).ran);
     r.wam->press(b);
     int k = 20;
-    for (; k < 60 && r.master->state() == WamBusMaster<double>::State::kRunning; ++k) r.tick(k * 0.001);
+    for (; k < 120 && r.master->state() == WamBusMaster<double>::State::kRunning; ++k) r.tick(k * 0.001);
     EXPECT_EQ(r.master->state(), WamBusMaster<double>::State::kStopped) << pendant_button_name(b);
-    // Within one safety poll (10 ticks), or (E-stop: the pucks lose power) the missed-reply stop.
-    EXPECT_LE(k, 31) << pendant_button_name(b);
+    // Shift-Idle: at the next poll (tick 50: every 50 ms once running; the safety module has
+    // taken the pucks out of TORQUE itself at the press). The E-stop: the pucks lose power, their
+    // replies stop, and the tick after the first one missing polls at once.
+    EXPECT_LE(k, b == PendantButton::kShiftIdle ? 51 : 23) << pendant_button_name(b);
     EXPECT_EQ(r.master->stop_reason(), b == PendantButton::kShiftIdle ? MasterStop::kShiftIdle : MasterStop::kEStop)
         << master_stop_name(r.master->stop_reason());
     EXPECT_EQ(r.master->counters().safety_stops, 1);

@@ -88,20 +88,22 @@ TEST(CtrlApp, RunsTheContactTaskThroughTheServer) {
   // (spec §5: GET P, GET FT, 4 positions, 2 F/T, 1 packed torque), 83.5 % at 1 kHz; besides
   // them the application's telemetry (phase reports at the start and the end, one timing report
   // after the first second) and the stop: zero torque, MODE = IDLE, and MODE read back from the
-  // four pucks (confirmed); and every 10th tick of the cycle the safety module's GET MODE and
-  // its reply (the cycle's ticks 0, 10, ..., 1010: the 10 waiting ticks and the task's 1001).
+  // four pucks (confirmed); and the safety module's GET MODE and its reply every 10th tick while
+  // waiting for Activate (the cycle's ticks 0 and 10, the tick that saw ACTIVE), then every 50 ms
+  // (ticks 60, 110, ..., 1010): 22 of the cycle's 1011 ticks.
   EXPECT_EQ(r.app.telemetry_frames, 3);
   EXPECT_EQ(r.app.phase_changes, 1);
   EXPECT_EQ(r.end, app::AppEnd::kDone);
-  EXPECT_EQ(r.counters.safety_polls, 102);
-  EXPECT_EQ(r.tx.frames, 3 * 1011 + 102 + 3 + 2 + 4);
-  EXPECT_EQ(r.rx.frames, 6 * 1011 + 102 + 4);
+  EXPECT_EQ(r.counters.safety_polls, 22);
+  EXPECT_EQ(r.tx.frames, 3 * 1011 + 22 + 3 + 2 + 4);
+  EXPECT_EQ(r.rx.frames, 6 * 1011 + 22 + 4);
   EXPECT_EQ(r.counters.idle_confirmed, 1);
   EXPECT_EQ(r.counters.shutdown_frames, 2 + 4 + 4);
   EXPECT_EQ(r.counters.stale_frames, 0);
-  // 9 frames and 835 bits a tick, and a poll (2 frames, 65 + 115 bits) every 10th.
-  EXPECT_NEAR(r.frames_per_tick, 9.0 + 2.0 * 102 / 1011, 1e-9);
-  EXPECT_NEAR(r.bits_per_tick, 835.0 + 180.0 * 102 / 1011, 1e-9);
+  // 9 frames and 835 bits a tick, and the 22 polls (2 frames, 65 + 115 bits each): 838.9 bits,
+  // 83.9 % at 1 kHz.
+  EXPECT_NEAR(r.frames_per_tick, 9.0 + 2.0 * 22 / 1011, 1e-9);
+  EXPECT_NEAR(r.bits_per_tick, 835.0 + 180.0 * 22 / 1011, 1e-9);
   EXPECT_NEAR(r.load_1khz, r.bits_per_tick / 1000.0, 1e-12);
   EXPECT_NEAR(r.load_500hz, r.bits_per_tick / 2000.0, 1e-12);
   EXPECT_LT(r.load_1khz, 0.86);
@@ -468,7 +470,7 @@ TEST(ContactAppPorts, TheProfileTimesEveryPartOfTheTicksThatRan) {
     EXPECT_EQ(f.mean(p), 1u) << app::tick_part_name(p);
     EXPECT_EQ(f.max(p), 1u) << app::tick_part_name(p);
   }
-  // Every 10th tick a 7th: the safety module's MODE (issue 16).
+  // On a poll's tick a 7th: the safety module's MODE (issue 16).
   EXPECT_EQ(f.mean(app::TickPart::kDecode), 6u);
   EXPECT_EQ(f.max(app::TickPart::kDecode), 7u);
   EXPECT_EQ(f.total_mean(), 12u);
@@ -618,9 +620,10 @@ TEST(CtrlApp, MissingForceSensorNamesTheNode) {
   run_ctrl(rec, o, nullptr, nullptr, &r2);
   EXPECT_TRUE(r2.started) << describe_startup_failure(r2.startup);
   EXPECT_EQ(task_ticks(r2), 101);
-  // GET P, 4 positions, 1 torque frame; every 10th tick the safety poll (the cycle's 0 … 110).
+  // GET P, 4 positions, 1 torque frame; the safety poll at the cycle's ticks 0, 10 (Activate
+  // seen), 60 and 110.
   EXPECT_DOUBLE_EQ(r2.frames_per_tick, 6.0 + 2.0 * r2.counters.safety_polls / r2.counters.ticks);
-  EXPECT_EQ(r2.counters.safety_polls, 12);
+  EXPECT_EQ(r2.counters.safety_polls, 4);
 }
 
 TEST(CtrlApp, ArmGoingSilentStopsTheRunAndTheServerSeesTheWatchdog) {
@@ -794,11 +797,11 @@ TEST(CtrlApp, SummaryJsonNamesEverything) {
   run_ctrl(l.rec, o, nullptr, nullptr, &r);
   std::ostringstream js;
   write_ctrl_summary_json(js, o, r);
-  // 101 task ticks and 10 waiting for Activate; 9 frames a tick and a safety poll every 10th
-  // (12 in 111 ticks: 9.2162 frames, 854.59 worst-case bits a tick).
-  for (const char* k : {"\"complete_ticks\": 111", "\"arming_ticks\": 10", "\"safety_polls\": 12",
-                        "\"frames_per_tick\": 9.2162", "\"bits_per_tick_worst_case\": 854.46",
-                        "\"load_1khz\": 0.8545", "\"load_500hz\": 0.4272", "\"period_us\"", "\"jitter_us\"",
+  // 101 task ticks and 10 waiting for Activate; 9 frames a tick and the safety polls (ticks 0,
+  // 10, 60, 110: 4 in 111 ticks: 9.0721 frames, 841.49 worst-case bits a tick).
+  for (const char* k : {"\"complete_ticks\": 111", "\"arming_ticks\": 10", "\"safety_polls\": 4",
+                        "\"frames_per_tick\": 9.0721", "\"bits_per_tick_worst_case\": 841.49",
+                        "\"load_1khz\": 0.8415", "\"load_500hz\": 0.4207", "\"period_us\"", "\"jitter_us\"",
                         "\"missed_deadlines\"", "\"started\": true", "\"time\": \"lockstep\""})
     EXPECT_NE(js.str().find(k), std::string::npos) << k << "\n" << js.str();
 }

@@ -22,8 +22,8 @@
 // property table, no answer) in the returned StartupReport. Then, and only on the
 // application's explicit start (a command: a robot must not move at power-up), arm() starts
 // the cycle with the pucks still IDLE (state kArming): the ticks run (positions read, the law
-// computed, torque frames sent, which IDLE pucks ignore), and every safety_poll_ticks ticks the
-// safety module's MODE rides along. On a real WAM only the operator's Shift-Activate on the
+// computed, torque frames sent, which IDLE pucks ignore), and every arming_poll_ticks ticks the
+// safety module's MODE rides along (once running, every running_poll_s). On a real WAM only the operator's Shift-Activate on the
 // pendant puts the pucks in TORQUE; the torques then take effect at once, the arm held from
 // the first instant, and the master, seeing ACTIVE, is kRunning. Once running, a MODE other
 // than ACTIVE (Shift-Idle, the E-stop, a safety fault: heartbeat, velocity, torque) stops the
@@ -97,7 +97,16 @@ struct BusMasterConfig {
   // level). libbarrett's examples use 1.5 m/s; the paper's task swings the elbow at up to
   // 1.75 m/s (its tool 0.89 m/s), so the default leaves it 40 % of room.
   double velocity_fault_m_s = 2.5;
-  int safety_poll_ticks = 10;       // one GET MODE to the safety module every so many ticks (≥ 1)
+  // The safety module's MODE poll (a GET MODE and its reply: 2 frames, 180 worst-case bits).
+  // While arming (waiting for Shift-Activate) every arming_poll_ticks ticks (≥ 1), so that the
+  // task starts within that many ticks of the press; once running every running_poll_s,
+  // libbarrett's 50 ms. Every 10th tick while running put the 1 kHz cycle at 85.3 % of the bus,
+  // over its 85 % goal; every 50 ms it is 83.9 % (spec §5, RESULTS.md part bus). The poll
+  // only tells the master to end the task: the safety module takes the pucks out of TORQUE
+  // itself (Shift-Idle, the E-stop, a heartbeat, velocity or torque fault), and a tick after
+  // one with replies missing polls at once (an E-stop cuts the pucks' power).
+  int arming_poll_ticks = 10;
+  double running_poll_s = 0.05;
   int activate_polls = 3;           // activate(): blocking polls for ACTIVE before it returns
   // Zeroing: with zero_at_pose, an arm the safety module reports not zeroed has its positions
   // defined from zero_pose_rad (the operator has put it there: the home pose by default).
@@ -219,7 +228,12 @@ class WamBusMaster {
       : bus_(bus), ctl_(controller), cfg_(cfg), clock_(clock), sense_ft_(cfg.use_force_sensor) {
     vel_.configure(sc<S>(cfg.velocity_cutoff_rad_s), controller.config().period_s);
     max_step_ = sc<S>(cfg.max_joint_speed_rad_s) * controller.config().period_s;
+    // running_poll_s in ticks, rounded, at least 1 (a non-finite or non-positive value: every tick).
+    const double ticks = cfg.running_poll_s / static_cast<double>(controller.config().period_s);
+    running_poll_ticks_ = ticks >= 1.5 ? (ticks < 1e6 ? static_cast<long>(ticks + 0.5) : 1000000L) : 1L;
   }
+  // Ticks between the safety module's polls once running (BusMasterConfig::running_poll_s).
+  long running_poll_ticks() const { return running_poll_ticks_; }
 
   StartupReport startup() {
     StartupReport r;
@@ -407,10 +421,12 @@ class WamBusMaster {
     if (!bus_ok()) return bus_stop(out);
     // Requests: positions from the WAM group, then the F/T sensor.
     const bool ft = sense_ft_;
-    // The safety module's MODE, every safety_poll_ticks ticks (the first tick after arm() too),
-    // and in the tick after one with replies missing: an E-stop cuts the pucks' power, so their
-    // replies stop; the safety module still answers, and says why.
-    const long every = cfg_.safety_poll_ticks < 1 ? 1 : cfg_.safety_poll_ticks;
+    // The safety module's MODE: while arming every arming_poll_ticks ticks (the first tick after
+    // arm() too), once running every running_poll_s from the activation on, and in the tick after
+    // one with replies missing: an E-stop cuts the pucks' power, so their replies stop; the
+    // safety module still answers, and says why.
+    const long every = state_ == State::kRunning ? running_poll_ticks_
+                                                 : (cfg_.arming_poll_ticks < 1 ? 1 : cfg_.arming_poll_ticks);
     const bool cadence = (poll_count_++ % every) == 0;
     const bool poll = safety_ && (cadence || poll_after_miss_);
     poll_after_miss_ = false;
@@ -478,6 +494,7 @@ class WamBusMaster {
       if (state_ == State::kArming && active) {
         state_ = State::kRunning;
         out.activated = true;
+        poll_count_ = 1;  // this tick polled: the next poll one running_poll_s later
         --counters_.arming_ticks;  // the tick that saw ACTIVE is the task's first, not a wait
       } else if (safety_stop(safety_mode, out)) {
         return out;
@@ -1047,7 +1064,8 @@ class WamBusMaster {
   int missed_ = 0;
   bool sense_ft_ = true;
   bool safety_ = false;      // a safety module answered at start-up (the pucks enter TORQUE through it)
-  long poll_count_ = 0;      // ticks since arm(), for safety_poll_ticks
+  long poll_count_ = 0;      // ticks since arm() (or since the activation), for the poll's cadence
+  long running_poll_ticks_ = 1;  // running_poll_s in ticks
   bool poll_after_miss_ = false;  // the last tick missed replies: this one asks the safety module
   Clock* prof_ = nullptr;
   std::uint32_t prof_mask_ = 0;
