@@ -32,6 +32,7 @@ namespace {
 constexpr std::uint32_t kRateHz = 1000;
 constexpr std::uint32_t kQemuSysTickHz = 168000000u;
 constexpr std::uint32_t kReplyTimeoutUs = 100000;
+constexpr std::uint32_t kIdleSpin = 256;  // loop turns between two polls of an empty link
 // The line to wam-sim: QEMU passes bytes as fast as both ends take them; the baud rate only
 // matters on a real serial line (a tick is about 140 characters: 1.4 Mbit/s at 1 kHz).
 constexpr std::uint32_t kLinkBaud = 115200;
@@ -44,7 +45,18 @@ class LinkStream final : public wam::can::ByteStream {
   bool write_all(const char* d, std::size_t n) override { return g_link.write_all(d, n); }
   bool read(char& ch) override {
     g_link.poll_rx();
-    return g_link.read(ch);
+    if (g_link.read(ch)) return true;
+    // Nothing yet: spin a little before the next poll. Under QEMU's -icount each poll (the
+    // USART's registers, then SysTick for the timeout) is an I/O access, far slower to emulate
+    // than plain instructions, while virtual time counts instructions either way. With a
+    // register read every few instructions, a reply window that runs out (100 ms, 1e8
+    // instructions) took tens of seconds of wall time, and pil_broken_link, whose windows all
+    // run out after the break, 301 s alone; with 32 turns 150 s, with 256 55 s (December 2026).
+    // A window is still a few wall seconds, so a loaded host is not taken for a broken link.
+    // The spin is in the transport's wait, outside every measured part of the tick (the PIL
+    // counts are unchanged); a byte waits at most kIdleSpin turns (under a microsecond) longer.
+    for (std::uint32_t i = 0; i < kIdleSpin; ++i) __asm__ volatile("" ::: "memory");
+    return false;
   }
   std::uint32_t now_us() override { return shell::now_us(); }
 };
