@@ -10,7 +10,6 @@ of the tools' outputs (parse_*) are tested on sample text by tests/report/test_r
 import argparse
 import datetime
 import json
-import math
 import os
 import re
 import subprocess
@@ -32,22 +31,6 @@ CONTROLLERS = [
     ("opspace", "opspace (Khatib)"),
     ("open-loop", "open-loop (Eq. 32)"),
 ]
-
-
-def sig3(x):
-    """Three significant digits, as the README prints them (7.00, 30.5, 466, 0.0721)."""
-    if x is None or not math.isfinite(x):
-        return "nan"
-    a = abs(x)
-    if a >= 100 or a == 0:
-        return "%.0f" % x
-    if a >= 10:
-        return "%.1f" % x
-    if a >= 1:
-        return "%.2f" % x
-    if a >= 1e-3:
-        return "%.*f" % (2 - math.floor(math.log10(a)), x)
-    return "%.2e" % x
 
 
 def fail(msg):
@@ -80,13 +63,13 @@ def sim_part(runs):
             if j.get("aborted"):
                 cells.append("aborted: " + j.get("abort_reason", ""))
                 continue
-            q = " / ".join(sig3(1e3 * v) for v in j["joint_rms_error_rad"])
-            f = sig3(j["force_rms_error_n"])
-            tip = sig3(1e3 * j["tip_rms_error_m"])
+            q = " / ".join(rp.sig(1e3 * v) for v in j["joint_rms_error_rad"])
+            f = rp.sig(j["force_rms_error_n"])
+            tip = rp.sig(1e3 * j["tip_rms_error_m"])
             cells.append(("q %s, f %s, tip %s" if i == 0 else "%s, %s, %s") % (q, f, tip))
             if c == "hybrid":
                 cond = j["max_cond_h"]
-        lines.append("| **%s**: %s (cond(H) %s) | %s |" % (s, what, sig3(cond), " | ".join(cells)))
+        lines.append("| **%s**: %s (cond(H) %s) | %s |" % (s, what, rp.sig(cond), " | ".join(cells)))
     return lines
 
 
@@ -104,8 +87,8 @@ def seeds_part(runs, seeds):
         o = j["controllers"]["opspace"]["metrics"]["force_rms_error_n"]
         headline.append(
             "- %s: force RMS hybrid %s N, opspace %s N; hybrid lower on %d of %d seeds, opspace − hybrid %s N [%s, %s]"
-            % (s, sig3(h["mean"]), sig3(o["mean"]), p["first_better"], p["n"], sig3(p["diff"]["mean"]),
-               sig3(p["diff"]["ci95"][0]), sig3(p["diff"]["ci95"][1])))
+            % (s, rp.sig(h["mean"]), rp.sig(o["mean"]), p["first_better"], p["n"], rp.sig(p["diff"]["mean"]),
+               rp.sig(p["diff"]["ci95"][0]), rp.sig(p["diff"]["ci95"][1])))
     return ["## Headline: the hybrid law against the operational-space scheme, seeds " + seeds, ""] + headline + [""] + lines
 
 
